@@ -22,7 +22,7 @@ target_link_libraries(scout_opencv INTERFACE ${OPENCV_imgcodecs_LIB} ${OPENCV_im
                                              ${OPENCV_core_LIB})
 
 # LCM message types -> C++ headers at build time.
-set(lcm_types mission_t sim_clock_t tof_t state_t setpoint_t)
+set(lcm_types mission_t sim_clock_t tof_t state_t setpoint_t camera_frame_t link_bytes_t)
 set(lcm_out ${CMAKE_CURRENT_BINARY_DIR}/lcmgen)
 set(lcm_srcs "")
 set(lcm_hdrs "")

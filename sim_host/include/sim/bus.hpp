@@ -20,6 +20,10 @@ constexpr const char *kChanClock = "SCOUT_CLOCK";
 constexpr const char *kChanTof = "SCOUT_TOF";
 constexpr const char *kChanState = "SCOUT_STATE";
 constexpr const char *kChanSetpoint = "SCOUT_SETPOINT";
+/// Camera frames to the GAP8 node (camera_frame_t).
+constexpr const char *kChanFrame = "SCOUT_FRAME";
+/// GAP8 -> STM32 link bytes (link_bytes_t).
+constexpr const char *kChanLink = "SCOUT_LINK";
 
 /// Subscribes obj->M(data, size) to `channel` through the C API (the C++ wrapper's untyped
 /// subscriptions misdispatch when the program is built with UBSan's vptr checks).
