@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The project's test command (README): installs what it needs, then configures and builds the
-# host, stm32 and gap8 presets, checks formatting, runs every host test, runs the shared unit tests
-# on the emulated Cortex-M4F and RV32 and compares their logs with the host's, runs the fuzzers
-# for a bounded time, and prints the size reports. Exits non-zero if anything failed.
+# host, stm32 and gap8 presets, checks formatting and function complexity (lizard), runs every
+# host test, runs the shared unit tests on the emulated Cortex-M4F and RV32 and compares their
+# logs with the host's, runs the fuzzers for a bounded time, and prints the size reports. Exits non-zero if anything failed.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 ROOT=$(pwd)
@@ -41,6 +41,9 @@ fi
 
 step "format check"
 bash tools/ci/format_check.sh || fail "format check"
+
+step "complexity (lizard): no orchestrating function over CCN 15 or 80 lines"
+bash tools/ci/lizard.sh || fail "complexity"
 
 # Loopback multicast for the udpm (multi-process LCM) tests.
 if command -v ip >/dev/null 2>&1; then
