@@ -1,5 +1,7 @@
 #include "explore/explore_random.h"
 
+#include "explore/explore_math.h"
+
 void explore_random_reset(explore_random_t *p, const explore_config_t *cfg) {
   p->state = EXPLORE_RANDOM_FORWARD;
   p->front_ms = 0;
@@ -38,11 +40,8 @@ void explore_random_step(explore_random_t *p, const explore_config_t *cfg, const
   cmd->yaw_rate_dps = 0.0f;
   switch (p->state) {
     case EXPLORE_RANDOM_FORWARD:
-      if (s->range_m[EXPLORE_TOF_FRONT] < cfg->front_threshold_m) {
-        p->front_ms += s->dt_ms;
-      } else {
-        p->front_ms = 0;
-      }
+      p->front_ms = explore_hold_ms(
+          p->front_ms, s->range_m[EXPLORE_TOF_FRONT] < cfg->front_threshold_m, s->dt_ms);
       if (p->front_ms > cfg->confirm_ms) {
         float mag = rng_uniform_range(&p->rng, cfg->random_min_deg, cfg->random_max_deg);
         float angle = (rng_next_u32(&p->rng) & 1u) != 0u ? mag : -mag;

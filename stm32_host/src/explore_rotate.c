@@ -1,5 +1,6 @@
 #include "explore/explore_rotate.h"
 
+#include "explore/explore_math.h"
 #include "scout/angle.h"
 
 #define ROTATE_STEP_DEG 45.0f
@@ -93,8 +94,8 @@ void explore_rotate_step(explore_rotate_t *p, const explore_config_t *cfg, const
     case EXPLORE_ROTATE_LEG: {
       float dx = s->x - p->x0;
       float dy = s->y - p->y0;
-      p->front_ms =
-          s->range_m[EXPLORE_TOF_FRONT] < cfg->front_threshold_m ? p->front_ms + s->dt_ms : 0u;
+      p->front_ms = explore_hold_ms(
+          p->front_ms, s->range_m[EXPLORE_TOF_FRONT] < cfg->front_threshold_m, s->dt_ms);
       if (p->front_ms > cfg->confirm_ms || angle_sqrtf(dx * dx + dy * dy) >= cfg->rotate_leg_m) {
         p->hold_ms = 0;
         p->state = EXPLORE_ROTATE_LEG_HOLD;

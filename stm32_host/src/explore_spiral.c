@@ -1,20 +1,16 @@
 #include "explore/explore_spiral.h"
 
+#include "explore/explore_math.h"
+
 explore_wall_params_t explore_spiral_params(const explore_config_t *cfg, uint8_t lap) {
   float k = lap > 0u ? (float)(lap - 1u) : 0.0f;
   float max_m = (float)cfg->max_range_mm * 0.001f;
   explore_wall_params_t par;
-  par.distance_m = cfg->spiral_start_m + k * cfg->spiral_step_m;
   // Keep the lost-wall threshold inside the sensor range, or the wall is never seen.
   float cap = max_m - cfg->wall_indentation_m - 0.1f;
-  if (par.distance_m > cap) {
-    par.distance_m = cap;
-  }
+  par.distance_m = explore_minf(cfg->spiral_start_m + k * cfg->spiral_step_m, cap);
   par.lost_m = par.distance_m + cfg->wall_indentation_m;
-  par.front_m = cfg->front_threshold_m + k * cfg->spiral_step_m;
-  if (par.front_m > max_m - 0.1f) {
-    par.front_m = max_m - 0.1f;
-  }
+  par.front_m = explore_minf(cfg->front_threshold_m + k * cfg->spiral_step_m, max_m - 0.1f);
   return par;
 }
 
