@@ -4,166 +4,15 @@
 
 #include "scout/angle.h"
 
-#define REQUIRED_DEFAULT                                                    \
-  (EXPLORE_TOF_BIT(EXPLORE_TOF_FRONT) | EXPLORE_TOF_BIT(EXPLORE_TOF_LEFT) | \
-   EXPLORE_TOF_BIT(EXPLORE_TOF_RIGHT))
 // Motors stay on this long with the emergency height setpoint at 0 before they are cut.
 #define EMERGENCY_CUT_MS 1000u
 // Landing: the setpoint at 0 for this long and the drone low, or for GROUND_FORCE_MS anyway.
 #define GROUND_SETTLE_MS 500u
 #define GROUND_FORCE_MS 3000u
-// Batteries above this are no plausible single LiPo cell reading.
-#define BATTERY_MAX_V 5.0f
-
-void explore_config_default(explore_config_t *c) {
-  if (c == NULL) {
-    return;
-  }
-  c->policy = EXPLORE_POLICY_RANDOM;
-  c->speed_mps = 0.5f;
-  c->seed = 1u;
-  c->mission_time_s = 180.0f;
-  c->step_period_ms = 20u;
-
-  c->takeoff_height_m = 0.5f;
-  c->climb_rate_mps = 0.3f;
-  c->land_rate_mps = 0.2f;
-  c->height_tol_m = 0.05f;
-  c->landed_height_m = 0.08f;
-  c->takeoff_timeout_s = 6.0f;
-  c->max_speed_mps = 1.2f;
-  c->max_yaw_rate_dps = 120.0f;
-  c->max_height_m = 1.5f;
-
-  c->max_range_mm = 4000u;
-  c->required_tof_mask = (uint8_t)REQUIRED_DEFAULT;
-  c->stale_ms = 300u;
-  c->dead_ms = 2000u;
-  c->confirm_ms = 150u;
-
-  c->guard_distance_m = 0.25f;
-  c->guard_release_m = 0.35f;
-  c->guard_speed_mps = 0.3f;
-
-  c->low_battery_v = 3.2f;
-  c->battery_low_ms = 2000u;
-  c->max_abs_position_m = 100.0f;
-  c->max_abs_velocity_mps = 5.0f;
-  c->estimate_bad_ms = 1000u;
-  c->time_fault_steps = 25u;
-  c->emergency_descent_mps = 0.3f;
-
-  c->turn_rate_dps = 90.0f;
-  c->turn_min_rate_dps = 15.0f;
-  c->turn_gain = 3.0f;
-  c->turn_tolerance_deg = 0.2f;
-
-  c->front_threshold_m = 1.0f;
-  c->side_distance_m = 0.6f;
-  c->side_speed_mps = 0.2f;
-  c->random_min_deg = 90.0f;
-  c->random_max_deg = 180.0f;
-
-  c->wall_side = EXPLORE_SIDE_LEFT;
-  c->wall_distance_m = 0.5f;
-  c->wall_tolerance_m = 0.05f;
-  c->wall_gain = 1.0f;
-  c->wall_slope_max = 0.2f;
-  c->wall_slope_min_mps = 0.05f;
-  c->wall_indentation_m = 0.5f;
-  c->wall_advance_m = 0.3f;
-  c->wall_reacquire_m = 1.0f;
-  c->wall_align_window_m = 0.3f;
-  c->wall_align_deadband_deg = 1.0f;
-  c->wall_align_gain = 2.0f;
-  c->wall_align_rate_dps = 15.0f;
-
-  c->spiral_start_m = 0.5f;
-  c->spiral_step_m = 0.5f;
-  c->spiral_laps = 4u;
-  c->spiral_turns_per_lap = 4u;
-
-  c->rotate_hold_ms = 500u;
-  c->rotate_leg_m = 2.0f;
-  c->rotate_ignore_back = true;
-}
 
 // True when lo <= v <= hi (false for NaN).
 static bool in_range(float v, float lo, float hi) {
   return angle_isfinite(v) && v >= lo && v <= hi;
-}
-
-scout_status_t explore_config_check(const explore_config_t *c, const char **field) {
-  const char *bad = NULL;
-#define CHECK(cond, name)       \
-  if (bad == NULL && !(cond)) { \
-    bad = name;                 \
-  }
-  if (c == NULL) {
-    bad = "cfg";
-  } else {
-    CHECK((unsigned)c->policy < (unsigned)EXPLORE_POLICY_COUNT, "policy");
-    CHECK(in_range(c->max_speed_mps, 0.01f, 5.0f), "max_speed_mps");
-    CHECK(in_range(c->speed_mps, 0.01f, c->max_speed_mps), "speed_mps");
-    CHECK(in_range(c->mission_time_s, 1.0f, 86400.0f), "mission_time_s");
-    CHECK(c->step_period_ms >= 1u && c->step_period_ms <= 1000u, "step_period_ms");
-    CHECK(in_range(c->max_height_m, 0.1f, 10.0f), "max_height_m");
-    CHECK(in_range(c->takeoff_height_m, 0.1f, c->max_height_m), "takeoff_height_m");
-    CHECK(in_range(c->climb_rate_mps, 0.01f, 2.0f), "climb_rate_mps");
-    CHECK(in_range(c->land_rate_mps, 0.01f, 2.0f), "land_rate_mps");
-    CHECK(in_range(c->emergency_descent_mps, 0.01f, 2.0f), "emergency_descent_mps");
-    CHECK(in_range(c->height_tol_m, 0.0f, c->takeoff_height_m), "height_tol_m");
-    CHECK(in_range(c->landed_height_m, 0.0f, c->takeoff_height_m), "landed_height_m");
-    CHECK(in_range(c->takeoff_timeout_s, 0.1f, 600.0f), "takeoff_timeout_s");
-    CHECK(in_range(c->max_yaw_rate_dps, 1.0f, 1000.0f), "max_yaw_rate_dps");
-    CHECK(c->max_range_mm >= 100u && c->max_range_mm < EXPLORE_RANGE_NO_READING, "max_range_mm");
-    CHECK((c->required_tof_mask & ~0x1Fu) == 0u, "required_tof_mask");
-    CHECK(c->stale_ms >= 1u && c->stale_ms < c->dead_ms, "stale_ms");
-    CHECK(c->dead_ms <= 600000u, "dead_ms");
-    CHECK(c->confirm_ms <= 10000u, "confirm_ms");
-    CHECK(in_range(c->guard_distance_m, 0.0f, 2.0f), "guard_distance_m");
-    CHECK(in_range(c->guard_release_m, c->guard_distance_m, 3.0f), "guard_release_m");
-    CHECK(in_range(c->guard_speed_mps, 0.0f, c->max_speed_mps), "guard_speed_mps");
-    CHECK(in_range(c->low_battery_v, 0.0f, BATTERY_MAX_V), "low_battery_v");
-    CHECK(c->battery_low_ms <= 600000u, "battery_low_ms");
-    CHECK(in_range(c->max_abs_position_m, 1.0f, 10000.0f), "max_abs_position_m");
-    CHECK(in_range(c->max_abs_velocity_mps, 0.1f, 100.0f), "max_abs_velocity_mps");
-    CHECK(c->estimate_bad_ms <= 600000u, "estimate_bad_ms");
-    CHECK(c->time_fault_steps >= 1u, "time_fault_steps");
-    CHECK(in_range(c->turn_rate_dps, 1.0f, c->max_yaw_rate_dps), "turn_rate_dps");
-    CHECK(in_range(c->turn_min_rate_dps, 0.1f, c->turn_rate_dps), "turn_min_rate_dps");
-    CHECK(in_range(c->turn_gain, 0.0f, 100.0f), "turn_gain");
-    CHECK(in_range(c->turn_tolerance_deg, 0.01f, 45.0f), "turn_tolerance_deg");
-    CHECK(in_range(c->front_threshold_m, 0.05f, 4.0f), "front_threshold_m");
-    CHECK(in_range(c->side_distance_m, 0.0f, 4.0f), "side_distance_m");
-    CHECK(in_range(c->side_speed_mps, 0.0f, c->max_speed_mps), "side_speed_mps");
-    CHECK(in_range(c->random_min_deg, 0.0f, 360.0f), "random_min_deg");
-    CHECK(in_range(c->random_max_deg, c->random_min_deg, 360.0f), "random_max_deg");
-    CHECK(c->wall_side == EXPLORE_SIDE_LEFT || c->wall_side == EXPLORE_SIDE_RIGHT, "wall_side");
-    CHECK(in_range(c->wall_distance_m, 0.05f, 3.5f), "wall_distance_m");
-    CHECK(in_range(c->wall_tolerance_m, 0.0f, 1.0f), "wall_tolerance_m");
-    CHECK(in_range(c->wall_gain, 0.0f, 100.0f), "wall_gain");
-    CHECK(in_range(c->wall_slope_max, 0.01f, 10.0f), "wall_slope_max");
-    CHECK(in_range(c->wall_slope_min_mps, 0.0f, c->max_speed_mps), "wall_slope_min_mps");
-    CHECK(in_range(c->wall_indentation_m, 0.05f, 3.0f), "wall_indentation_m");
-    CHECK(in_range(c->wall_advance_m, 0.0f, 5.0f), "wall_advance_m");
-    CHECK(in_range(c->wall_reacquire_m, 0.05f, 10.0f), "wall_reacquire_m");
-    CHECK(in_range(c->wall_align_window_m, 0.05f, 5.0f), "wall_align_window_m");
-    CHECK(in_range(c->wall_align_deadband_deg, 0.0f, 45.0f), "wall_align_deadband_deg");
-    CHECK(in_range(c->wall_align_gain, 0.0f, 100.0f), "wall_align_gain");
-    CHECK(in_range(c->wall_align_rate_dps, 0.0f, c->max_yaw_rate_dps), "wall_align_rate_dps");
-    CHECK(in_range(c->spiral_start_m, 0.05f, 3.5f), "spiral_start_m");
-    CHECK(in_range(c->spiral_step_m, 0.0f, 3.0f), "spiral_step_m");
-    CHECK(c->spiral_laps >= 1u && c->spiral_laps <= 15u, "spiral_laps");
-    CHECK(c->spiral_turns_per_lap >= 1u, "spiral_turns_per_lap");
-    CHECK(c->rotate_hold_ms >= 1u && c->rotate_hold_ms <= 60000u, "rotate_hold_ms");
-    CHECK(in_range(c->rotate_leg_m, 0.05f, 100.0f), "rotate_leg_m");
-  }
-#undef CHECK
-  if (field != NULL) {
-    *field = bad;
-  }
-  return bad == NULL ? SCOUT_OK : SCOUT_ERR_ARG;
 }
 
 static void zero_state(explore_t *ex) {
@@ -421,7 +270,7 @@ explore_output_t explore_step(explore_t *ex, const explore_input_t *in) {
   }
 
   if (in != NULL && time_ok) {
-    bool batt_ok = in_range(in->battery_v, c->low_battery_v, BATTERY_MAX_V);
+    bool batt_ok = in_range(in->battery_v, c->low_battery_v, EXPLORE_BATTERY_MAX_V);
     ex->batt_low_ms = batt_ok ? 0u : add_sat(ex->batt_low_ms, elapsed);
     if (ex->batt_low_ms > c->battery_low_ms) {
       ex->battery_low = true;

@@ -30,6 +30,10 @@
 extern "C" {
 #endif
 
+/// Highest plausible battery reading (one LiPo cell), V: the battery check treats a reading
+/// above it as low, and low_battery_v must not exceed it.
+#define EXPLORE_BATTERY_MAX_V 5.0f
+
 /// Counters exposed to the logs.
 typedef struct explore_counters {
   uint32_t steps;         ///< explore_step() calls

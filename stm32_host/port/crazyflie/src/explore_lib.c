@@ -2,6 +2,7 @@
 // firmware's Kbuild as one translation unit (Kbuild only builds objects below the app folder).
 // The CMake build links the same sources as libexplore.a / libscout_common.a instead.
 #include "../../../src/explore.c"
+#include "../../../src/explore_config.c"
 #include "../../../src/explore_guard.c"
 #include "../../../src/explore_random.c"
 #include "../../../src/explore_rotate.c"
