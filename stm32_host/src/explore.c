@@ -1,7 +1,12 @@
+// explore_step() runs named stages over one explore_step_ctx_t, in this order: clock, input
+// checks, sense view, conditions (one named predicate per supervisor bit), transition (the
+// supervisor table), mode action, output. Each stage reads what the earlier ones left in the
+// context; the order is the contract (a stage may depend on any earlier one).
 #include "explore/explore.h"
 
 #include <stddef.h>
 
+#include "explore/explore_math.h"
 #include "scout/angle.h"
 
 // Motors stay on this long with the emergency height setpoint at 0 before they are cut.
@@ -9,11 +14,6 @@
 // Landing: the setpoint at 0 for this long and the drone low, or for GROUND_FORCE_MS anyway.
 #define GROUND_SETTLE_MS 500u
 #define GROUND_FORCE_MS 3000u
-
-// True when lo <= v <= hi (false for NaN).
-static bool in_range(float v, float lo, float hi) {
-  return angle_isfinite(v) && v >= lo && v <= hi;
-}
 
 static void zero_state(explore_t *ex) {
   ex->mode = EXPLORE_MODE_IDLE;
@@ -116,22 +116,17 @@ const char *explore_policy_name(explore_policy_id_t policy) {
 }
 
 static bool estimate_ok(const explore_config_t *c, const explore_state_t *s) {
-  return in_range(s->x, -c->max_abs_position_m, c->max_abs_position_m) &&
-         in_range(s->y, -c->max_abs_position_m, c->max_abs_position_m) &&
-         in_range(s->z, -1.0f, c->max_height_m + 1.0f) && in_range(s->yaw_deg, -720.0f, 720.0f) &&
-         in_range(s->vx, -c->max_abs_velocity_mps, c->max_abs_velocity_mps) &&
-         in_range(s->vy, -c->max_abs_velocity_mps, c->max_abs_velocity_mps);
+  return explore_in_rangef(s->x, -c->max_abs_position_m, c->max_abs_position_m) &&
+         explore_in_rangef(s->y, -c->max_abs_position_m, c->max_abs_position_m) &&
+         explore_in_rangef(s->z, -1.0f, c->max_height_m + 1.0f) &&
+         explore_in_rangef(s->yaw_deg, -720.0f, 720.0f) &&
+         explore_in_rangef(s->vx, -c->max_abs_velocity_mps, c->max_abs_velocity_mps) &&
+         explore_in_rangef(s->vy, -c->max_abs_velocity_mps, c->max_abs_velocity_mps);
 }
 
-static uint32_t add_sat(uint32_t a, uint32_t b) {
-  return a > UINT32_MAX - b ? UINT32_MAX : a + b;
-}
-
-static float clampf(float v, float lim) {
-  if (!angle_isfinite(v)) {
-    return 0.0f;
-  }
-  return v > lim ? lim : (v < -lim ? -lim : v);
+static bool mode_airborne(explore_mode_t m) {
+  return m == EXPLORE_MODE_TAKEOFF || m == EXPLORE_MODE_EXPLORE || m == EXPLORE_MODE_HOVER ||
+         m == EXPLORE_MODE_LAND;
 }
 
 static void reset_policy(explore_t *ex, const explore_sense_t *s) {
@@ -171,6 +166,9 @@ static void step_policy(explore_t *ex, const explore_sense_t *s, explore_cmd_t *
   }
 }
 
+// The spiral's policy_state packs the lap (1..15) and the wall-following state in nibbles.
+_Static_assert(EXPLORE_WALL_REACQUIRE < 16, "a wall-following state fits the low nibble");
+
 static void policy_report(const explore_t *ex, uint8_t *state, uint32_t *turns) {
   *state = 0;
   *turns = 0;
@@ -203,7 +201,7 @@ static void enter_mode(explore_t *ex, explore_mode_t next, const explore_input_t
     case EXPLORE_MODE_TAKEOFF: {
       ex->mission_ms = 0;
       float z = est_ok ? in->state.z : 0.0f;
-      ex->z_sp = z < 0.0f ? 0.0f : (z > ex->cfg.takeoff_height_m ? ex->cfg.takeoff_height_m : z);
+      ex->z_sp = explore_clampf(z, 0.0f, ex->cfg.takeoff_height_m);
       ex->policy_ready = false;
       explore_guard_reset(&ex->guard);
       break;
@@ -226,20 +224,50 @@ static void enter_mode(explore_t *ex, explore_mode_t next, const explore_input_t
   ex->ground_ms = 0;
 }
 
-explore_output_t explore_step(explore_t *ex, const explore_input_t *in) {
-  explore_output_t out = {0.0f, 0.0f, 0.0f, 0.0f, EXPLORE_MODE_EMERGENCY, 0, false};
-  if (ex == NULL) {
-    return out;
-  }
-  const explore_config_t *c = &ex->cfg;
+// What one explore_step() call has learnt so far, handed from stage to stage.
+typedef struct explore_step_ctx {
+  explore_t *ex;
+  const explore_config_t *cfg;
+  const explore_input_t *in;  // may be NULL
+  bool time_ok;               // in is not NULL and its time did not go backwards
+  bool est_ok;                // in is not NULL and its state estimate is within bounds
+  bool tof_hold;              // a required sensor is not fresh
+  bool tof_dead;              // a required sensor is dead
+  uint32_t elapsed_ms;        // time since the previous step; 0 when unknown or not trusted
+  uint32_t dt_ms;             // elapsed_ms bounded, for ramps and timers
+  uint32_t conds;             // EXPLORE_COND_* bits
+  explore_sense_t sense;
+  explore_cmd_t cmd;
+  explore_output_t out;
+} explore_step_ctx_t;
+
+static const explore_output_t k_out_off = {0.0f, 0.0f, 0.0f, 0.0f, EXPLORE_MODE_EMERGENCY,
+                                           0,    false};
+
+static void step_begin(explore_step_ctx_t *x, explore_t *ex, const explore_input_t *in) {
+  x->ex = ex;
+  x->cfg = &ex->cfg;
+  x->in = in;
+  x->time_ok = in != NULL;
+  x->est_ok = false;
+  x->tof_hold = false;
+  x->tof_dead = false;
+  x->elapsed_ms = 0;
+  x->dt_ms = ex->cfg.step_period_ms;
+  x->conds = 0;
+  x->cmd.vx = 0.0f;
+  x->cmd.vy = 0.0f;
+  x->cmd.yaw_rate_dps = 0.0f;
+  x->out = k_out_off;
   ex->counters.steps++;
-  uint32_t conds = 0;
-  uint32_t dt = c->step_period_ms;
-  uint32_t elapsed = 0;
-  bool time_ok = in != NULL;
+}
+
+// Clock: the step time, and the mission time of an airborne drone.
+static void step_clock(explore_step_ctx_t *x) {
+  explore_t *ex = x->ex;
+  const explore_input_t *in = x->in;
   if (in == NULL) {
     ex->counters.input_faults++;
-    conds |= EXPLORE_COND_HOLD;
   } else if (!ex->have_time) {
     ex->have_time = true;
     ex->last_ms = in->time_ms;
@@ -248,162 +276,244 @@ explore_output_t explore_step(explore_t *ex, const explore_input_t *in) {
     // Time went backwards: nothing that depends on it can be trusted this step.
     ex->counters.time_faults++;
     ex->back_steps++;
-    time_ok = false;
-    conds |= EXPLORE_COND_HOLD;
+    x->time_ok = false;
   } else {
     ex->back_steps = 0;
-    elapsed = in->time_ms - ex->last_ms;
+    x->elapsed_ms = in->time_ms - ex->last_ms;
     ex->last_ms = in->time_ms;
     // A long gap (a starved task) must not make ramps or policy timers jump.
-    dt = elapsed < 5u * c->step_period_ms ? elapsed : 5u * c->step_period_ms;
+    uint32_t max_dt = 5u * x->cfg->step_period_ms;
+    x->dt_ms = x->elapsed_ms < max_dt ? x->elapsed_ms : max_dt;
   }
+  if (mode_airborne(ex->mode)) {
+    ex->mission_ms = explore_add_sat_u32(ex->mission_ms, x->elapsed_ms);
+  }
+}
 
-  bool est_ok = in != NULL && estimate_ok(c, &in->state);
-  if (!est_ok) {
-    if (in != NULL) {
-      ex->counters.input_faults++;
-    }
-    ex->est_bad_ms = add_sat(ex->est_bad_ms, dt);
-    conds |= EXPLORE_COND_HOLD;
-  } else {
+static void check_estimate(explore_step_ctx_t *x) {
+  explore_t *ex = x->ex;
+  x->est_ok = x->in != NULL && estimate_ok(x->cfg, &x->in->state);
+  if (x->est_ok) {
     ex->est_bad_ms = 0;
+    return;
   }
-
-  if (in != NULL && time_ok) {
-    bool batt_ok = in_range(in->battery_v, c->low_battery_v, EXPLORE_BATTERY_MAX_V);
-    ex->batt_low_ms = batt_ok ? 0u : add_sat(ex->batt_low_ms, elapsed);
-    if (ex->batt_low_ms > c->battery_low_ms) {
-      ex->battery_low = true;
-    }
+  if (x->in != NULL) {
+    ex->counters.input_faults++;
   }
+  ex->est_bad_ms = explore_add_sat_u32(ex->est_bad_ms, x->dt_ms);
+}
 
-  explore_sense_t s;
-  float max_m = (float)c->max_range_mm * 0.001f;
-  s.fresh = 0;
-  s.dt_ms = dt;
-  s.x = est_ok ? in->state.x : 0.0f;
-  s.y = est_ok ? in->state.y : 0.0f;
-  s.yaw_deg = est_ok ? angle_wrap_deg(in->state.yaw_deg) : 0.0f;
+// The low-battery latch counts real time only: a step whose time is not trusted leaves it as is.
+static void check_battery(explore_step_ctx_t *x) {
+  explore_t *ex = x->ex;
+  const explore_config_t *c = x->cfg;
+  if (!x->time_ok) {
+    return;
+  }
+  bool ok = explore_in_rangef(x->in->battery_v, c->low_battery_v, EXPLORE_BATTERY_MAX_V);
+  ex->batt_low_ms = ok ? 0u : explore_add_sat_u32(ex->batt_low_ms, x->elapsed_ms);
+  if (ex->batt_low_ms > c->battery_low_ms) {
+    ex->battery_low = true;
+  }
+}
+
+// Input checks: the state estimate and the battery, each with the time it has been bad.
+static void step_check_inputs(explore_step_ctx_t *x) {
+  check_estimate(x);
+  check_battery(x);
+}
+
+// One multi-ranger sensor: its health (a step without trusted time learns nothing new: stale)
+// and, for the four horizontal ones, the range the policies see.
+static void sense_tof(explore_step_ctx_t *x, int i, float max_m) {
+  explore_t *ex = x->ex;
+  explore_tof_health_t h = EXPLORE_TOF_HEALTH_STALE;
+  if (x->time_ok) {
+    h = explore_tof_update(&ex->tof[i], &x->in->tof[i], x->in->time_ms, x->cfg);
+  }
+  bool fresh = h == EXPLORE_TOF_HEALTH_FRESH;
+  if ((x->cfg->required_tof_mask & EXPLORE_TOF_BIT(i)) != 0u) {
+    x->tof_dead = x->tof_dead || h == EXPLORE_TOF_HEALTH_DEAD;
+    x->tof_hold = x->tof_hold || !fresh;
+  }
+  if (i <= EXPLORE_TOF_RIGHT) {
+    x->sense.fresh |= fresh ? (uint8_t)EXPLORE_TOF_BIT(i) : 0u;
+    x->sense.range_m[i] = fresh ? ex->tof[i].range_m : max_m;
+  }
+}
+
+// Sense view: the pose and ranges the guard and the policies read (zeros for a bad estimate).
+static void step_sense(explore_step_ctx_t *x) {
+  explore_sense_t *s = &x->sense;
+  const explore_state_t *st = x->est_ok ? &x->in->state : NULL;
+  s->fresh = 0;
+  s->dt_ms = x->dt_ms;
+  s->x = st != NULL ? st->x : 0.0f;
+  s->y = st != NULL ? st->y : 0.0f;
+  s->yaw_deg = st != NULL ? angle_wrap_deg(st->yaw_deg) : 0.0f;
+  float max_m = (float)x->cfg->max_range_mm * 0.001f;
   for (int i = 0; i < EXPLORE_TOF_COUNT; ++i) {
-    explore_tof_health_t h = EXPLORE_TOF_HEALTH_STALE;
-    if (in != NULL && time_ok) {
-      h = explore_tof_update(&ex->tof[i], &in->tof[i], in->time_ms, c);
-    }
-    bool required = (c->required_tof_mask & EXPLORE_TOF_BIT(i)) != 0u;
-    if (h == EXPLORE_TOF_HEALTH_FRESH && i < 4) {
-      s.fresh |= (uint8_t)EXPLORE_TOF_BIT(i);
-    }
-    if (required && h == EXPLORE_TOF_HEALTH_DEAD) {
-      conds |= EXPLORE_COND_SENSOR_DEAD;
-    }
-    if (required && h != EXPLORE_TOF_HEALTH_FRESH) {
-      conds |= EXPLORE_COND_HOLD;
-    }
-    if (i < 4) {
-      s.range_m[i] = h == EXPLORE_TOF_HEALTH_FRESH ? ex->tof[i].range_m : max_m;
-    }
+    sense_tof(x, i, max_m);
   }
+}
 
-  bool airborne = ex->mode == EXPLORE_MODE_TAKEOFF || ex->mode == EXPLORE_MODE_EXPLORE ||
-                  ex->mode == EXPLORE_MODE_HOVER || ex->mode == EXPLORE_MODE_LAND;
-  if (airborne) {
-    ex->mission_ms = add_sat(ex->mission_ms, elapsed);
+// --- Conditions: one predicate per supervisor bit ---
+
+static bool cond_hold(const explore_step_ctx_t *x) {
+  return !x->time_ok || !x->est_ok || x->tof_hold;
+}
+
+static bool cond_at_height(const explore_step_ctx_t *x) {
+  const explore_config_t *c = x->cfg;
+  return x->ex->mode == EXPLORE_MODE_TAKEOFF && x->est_ok &&
+         x->in->state.z >= c->takeoff_height_m - c->height_tol_m;
+}
+
+static bool cond_takeoff_timeout(const explore_step_ctx_t *x) {
+  return x->ex->mode == EXPLORE_MODE_TAKEOFF &&
+         (float)x->ex->mode_ms > x->cfg->takeoff_timeout_s * 1000.0f;
+}
+
+static bool cond_timer(const explore_step_ctx_t *x) {
+  return (float)x->ex->mission_ms >= x->cfg->mission_time_s * 1000.0f;
+}
+
+static bool cond_on_ground(const explore_step_ctx_t *x) {
+  const explore_t *ex = x->ex;
+  if (ex->mode != EXPLORE_MODE_LAND || !(ex->z_sp <= 0.0f)) {
+    return false;
   }
-  if (ex->start_req) {
-    conds |= EXPLORE_COND_START;
-  }
-  if (ex->stop_req) {
-    conds |= EXPLORE_COND_STOP;
-  }
+  bool low = !x->est_ok || x->in->state.z < x->cfg->landed_height_m;
+  return (low && ex->ground_ms >= GROUND_SETTLE_MS) || ex->ground_ms >= GROUND_FORCE_MS;
+}
+
+static bool cond_fatal(const explore_step_ctx_t *x) {
+  const explore_t *ex = x->ex;
+  return ex->fatal || ex->est_bad_ms > x->cfg->estimate_bad_ms ||
+         ex->back_steps > x->cfg->time_fault_steps;
+}
+
+static uint32_t bit_if(bool cond, uint32_t bit) {
+  return cond ? bit : 0u;
+}
+
+static void step_conditions(explore_step_ctx_t *x) {
+  explore_t *ex = x->ex;
+  uint32_t c = 0;
+  c |= bit_if(ex->start_req, EXPLORE_COND_START);
+  c |= bit_if(ex->stop_req, EXPLORE_COND_STOP);
+  c |= bit_if(cond_at_height(x), EXPLORE_COND_AT_HEIGHT);
+  c |= bit_if(cond_takeoff_timeout(x), EXPLORE_COND_TAKEOFF_TIMEOUT);
+  c |= bit_if(cond_timer(x), EXPLORE_COND_TIMER);
+  c |= bit_if(cond_hold(x), EXPLORE_COND_HOLD);
+  c |= bit_if(x->tof_dead, EXPLORE_COND_SENSOR_DEAD);
+  c |= bit_if(ex->battery_low, EXPLORE_COND_BATTERY_LOW);
+  c |= bit_if(cond_fatal(x), EXPLORE_COND_FATAL);
+  c |= bit_if(cond_on_ground(x), EXPLORE_COND_ON_GROUND);
+  x->conds = c;
+  // A request is taken by the step that sees it, whatever the supervisor makes of it.
   ex->start_req = false;
   ex->stop_req = false;
-  if (ex->mode == EXPLORE_MODE_TAKEOFF) {
-    if (est_ok && in->state.z >= c->takeoff_height_m - c->height_tol_m) {
-      conds |= EXPLORE_COND_AT_HEIGHT;
-    }
-    if ((float)ex->mode_ms > c->takeoff_timeout_s * 1000.0f) {
-      conds |= EXPLORE_COND_TAKEOFF_TIMEOUT;
-    }
-  }
-  if ((float)ex->mission_ms >= c->mission_time_s * 1000.0f) {
-    conds |= EXPLORE_COND_TIMER;
-  }
-  if (ex->mode == EXPLORE_MODE_LAND && ex->z_sp <= 0.0f) {
-    bool low = !est_ok || in->state.z < c->landed_height_m;
-    if ((low && ex->ground_ms >= GROUND_SETTLE_MS) || ex->ground_ms >= GROUND_FORCE_MS) {
-      conds |= EXPLORE_COND_ON_GROUND;
-    }
-  }
-  if (ex->battery_low) {
-    conds |= EXPLORE_COND_BATTERY_LOW;
-  }
-  if (ex->fatal || ex->est_bad_ms > c->estimate_bad_ms || ex->back_steps > c->time_fault_steps) {
-    conds |= EXPLORE_COND_FATAL;
-  }
+}
 
-  explore_mode_t next = explore_supervisor_next(ex->mode, conds);
+// Transition: the supervisor table picks the mode; entering one resets its timers.
+static void step_transition(explore_step_ctx_t *x) {
+  explore_t *ex = x->ex;
+  explore_mode_t next = explore_supervisor_next(ex->mode, x->conds);
   if (next != ex->mode) {
-    enter_mode(ex, next, in, est_ok);
+    enter_mode(ex, next, x->in, x->est_ok);
   } else {
-    ex->mode_ms = add_sat(ex->mode_ms, dt);
+    ex->mode_ms = explore_add_sat_u32(ex->mode_ms, x->dt_ms);
   }
+}
 
-  float dt_s = (float)dt * 0.001f;
-  explore_cmd_t cmd = {0.0f, 0.0f, 0.0f};
-  out.mode = ex->mode;
-  out.motors_on = true;
+// --- Mode actions ---
+
+static void mode_explore(explore_step_ctx_t *x) {
+  explore_t *ex = x->ex;
+  ex->z_sp = x->cfg->takeoff_height_m;
+  if (!ex->policy_ready) {
+    reset_policy(ex, &x->sense);
+  }
+  if (!explore_guard_step(&ex->guard, x->cfg, &x->sense, &x->cmd)) {
+    step_policy(ex, &x->sense, &x->cmd);
+  }
+}
+
+// Land and emergency ramp the height setpoint down; an emergency then cuts the motors.
+static void mode_descend(explore_step_ctx_t *x, float dt_s) {
+  explore_t *ex = x->ex;
+  bool emergency = ex->mode == EXPLORE_MODE_EMERGENCY;
+  float rate = emergency ? x->cfg->emergency_descent_mps : x->cfg->land_rate_mps;
+  ex->z_sp -= rate * dt_s;
+  if (!(ex->z_sp > 0.0f)) {
+    ex->z_sp = 0.0f;
+    ex->ground_ms = explore_add_sat_u32(ex->ground_ms, x->dt_ms);
+  }
+  if (emergency && ex->ground_ms >= EMERGENCY_CUT_MS) {
+    x->out.motors_on = false;
+  }
+}
+
+static void step_mode_action(explore_step_ctx_t *x) {
+  explore_t *ex = x->ex;
+  float dt_s = (float)x->dt_ms * 0.001f;
+  x->out.mode = ex->mode;
+  x->out.motors_on = true;
   switch (ex->mode) {
     case EXPLORE_MODE_TAKEOFF:
-      ex->z_sp += c->climb_rate_mps * dt_s;
-      if (ex->z_sp > c->takeoff_height_m) {
-        ex->z_sp = c->takeoff_height_m;
-      }
+      ex->z_sp = explore_minf(ex->z_sp + x->cfg->climb_rate_mps * dt_s, x->cfg->takeoff_height_m);
       break;
     case EXPLORE_MODE_EXPLORE:
-      ex->z_sp = c->takeoff_height_m;
-      if (!ex->policy_ready) {
-        reset_policy(ex, &s);
-      }
-      if (!explore_guard_step(&ex->guard, c, &s, &cmd)) {
-        step_policy(ex, &s, &cmd);
-      }
+      mode_explore(x);
       break;
     case EXPLORE_MODE_HOVER:
       // Hover keeps backing off from a wall seen by a sensor that is still fresh.
-      (void)explore_guard_step(&ex->guard, c, &s, &cmd);
+      (void)explore_guard_step(&ex->guard, x->cfg, &x->sense, &x->cmd);
       break;
     case EXPLORE_MODE_LAND:
-    case EXPLORE_MODE_EMERGENCY: {
-      float rate = ex->mode == EXPLORE_MODE_LAND ? c->land_rate_mps : c->emergency_descent_mps;
-      ex->z_sp -= rate * dt_s;
-      if (!(ex->z_sp > 0.0f)) {
-        ex->z_sp = 0.0f;
-        ex->ground_ms = add_sat(ex->ground_ms, dt);
-      }
-      if (ex->mode == EXPLORE_MODE_EMERGENCY && ex->ground_ms >= EMERGENCY_CUT_MS) {
-        out.motors_on = false;
-      }
+    case EXPLORE_MODE_EMERGENCY:
+      mode_descend(x, dt_s);
       break;
-    }
     default:
-      out.motors_on = false;
+      x->out.motors_on = false;
       ex->z_sp = 0.0f;
       break;
   }
+}
+
+// Output: the counters for the logs and the setpoint, clamped to the flight envelope.
+static void step_output(explore_step_ctx_t *x) {
+  explore_t *ex = x->ex;
+  const explore_config_t *c = x->cfg;
+  explore_output_t *out = &x->out;
   ex->counters.guard = ex->guard.activations;
   uint32_t turns = 0;
-  policy_report(ex, &out.policy_state, &turns);
+  policy_report(ex, &out->policy_state, &turns);
   if (ex->policy_ready) {
     ex->counters.turns = turns;
   }
-
-  if (out.motors_on) {
-    out.vx = clampf(cmd.vx, c->max_speed_mps);
-    out.vy = clampf(cmd.vy, c->max_speed_mps);
-    out.yaw_rate_dps = clampf(cmd.yaw_rate_dps, c->max_yaw_rate_dps);
-    float z = clampf(ex->z_sp, c->max_height_m);
-    out.z_m = z < 0.0f ? 0.0f : z;
+  if (out->motors_on) {
+    out->vx = explore_clamp_finitef(x->cmd.vx, c->max_speed_mps);
+    out->vy = explore_clamp_finitef(x->cmd.vy, c->max_speed_mps);
+    out->yaw_rate_dps = explore_clamp_finitef(x->cmd.yaw_rate_dps, c->max_yaw_rate_dps);
+    out->z_m = explore_maxf(explore_clamp_finitef(ex->z_sp, c->max_height_m), 0.0f);
   }
-  ex->last_out = out;
-  return out;
+  ex->last_out = *out;
+}
+
+explore_output_t explore_step(explore_t *ex, const explore_input_t *in) {
+  if (ex == NULL) {
+    return k_out_off;
+  }
+  explore_step_ctx_t x;
+  step_begin(&x, ex, in);
+  step_clock(&x);
+  step_check_inputs(&x);
+  step_sense(&x);
+  step_conditions(&x);
+  step_transition(&x);
+  step_mode_action(&x);
+  step_output(&x);
+  return x.out;
 }
