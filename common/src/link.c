@@ -121,79 +121,95 @@ void link_decoder_init(link_decoder_t *dec) {
   dec->stats.flow_control = 0;
 }
 
+// One handler per decoder state: each takes the next byte and says what the byte completed.
+
+static scout_status_t link_dec_wait_start(link_decoder_t *dec, uint8_t byte) {
+  if (byte == LINK_START_BYTE) {
+    dec->checksum = byte;
+    dec->state = LINK_DEC_LENGTH;
+  } else {
+    dec->stats.garbage_bytes++;
+  }
+  return SCOUT_ERR_EMPTY;
+}
+
+static scout_status_t link_dec_length(link_decoder_t *dec, uint8_t byte) {
+  if (byte == LINK_START_BYTE) {
+    // 0xFF can never be a length: the previous start byte was noise, this one may be real.
+    dec->stats.garbage_bytes++;
+    dec->checksum = byte;
+    return SCOUT_ERR_EMPTY;
+  }
+  if (byte == 0u) {
+    dec->stats.flow_control++;
+    dec->state = LINK_DEC_WAIT_START;
+    return SCOUT_ERR_EMPTY;
+  }
+  if (byte < LINK_HEADER_SIZE || byte > LINK_MTU) {
+    dec->stats.bad_length++;
+    dec->state = LINK_DEC_WAIT_START;
+    return SCOUT_ERR_FORMAT;
+  }
+  dec->length = byte;
+  dec->index = 0;
+  dec->checksum ^= byte;
+  dec->state = LINK_DEC_PAYLOAD;
+  return SCOUT_ERR_EMPTY;
+}
+
+static scout_status_t link_dec_payload(link_decoder_t *dec, uint8_t byte) {
+  // The length check keeps index < length <= LINK_MTU; this guard keeps a corrupted decoder
+  // struct in bounds too.
+  if (dec->index >= LINK_MTU || dec->length > LINK_MTU || dec->index >= dec->length) {
+    dec->state = LINK_DEC_WAIT_START;
+    dec->stats.bad_length++;
+    return SCOUT_ERR_FORMAT;
+  }
+  dec->payload[dec->index++] = byte;
+  dec->checksum ^= byte;
+  if (dec->index == dec->length) {
+    dec->state = LINK_DEC_CHECKSUM;
+  }
+  return SCOUT_ERR_EMPTY;
+}
+
+static scout_status_t link_dec_checksum(link_decoder_t *dec, uint8_t byte, link_packet_t *pkt) {
+  dec->state = LINK_DEC_WAIT_START;
+  if (byte != dec->checksum) {
+    dec->stats.bad_checksum++;
+    return SCOUT_ERR_CHECKSUM;
+  }
+  if (dec->length < LINK_HEADER_SIZE || dec->length > LINK_MTU) {
+    dec->stats.bad_length++;
+    return SCOUT_ERR_FORMAT;
+  }
+  link_route_t route;
+  if (link_route_unpack(dec->payload, &route) != SCOUT_OK) {
+    dec->stats.bad_header++;
+    return SCOUT_ERR_FORMAT;
+  }
+  pkt->route = route;
+  pkt->length = (uint8_t)(dec->length - LINK_HEADER_SIZE);
+  for (size_t i = 0; i < pkt->length; ++i) {
+    pkt->data[i] = dec->payload[LINK_HEADER_SIZE + i];
+  }
+  dec->stats.frames_ok++;
+  return SCOUT_OK;
+}
+
 scout_status_t link_decoder_feed(link_decoder_t *dec, uint8_t byte, link_packet_t *pkt) {
   if (dec == NULL || pkt == NULL) {
     return SCOUT_ERR_ARG;
   }
   switch (dec->state) {
     case LINK_DEC_WAIT_START:
-      if (byte == LINK_START_BYTE) {
-        dec->checksum = byte;
-        dec->state = LINK_DEC_LENGTH;
-      } else {
-        dec->stats.garbage_bytes++;
-      }
-      return SCOUT_ERR_EMPTY;
+      return link_dec_wait_start(dec, byte);
     case LINK_DEC_LENGTH:
-      if (byte == LINK_START_BYTE) {
-        // 0xFF can never be a length: the previous start byte was noise, this one may be real.
-        dec->stats.garbage_bytes++;
-        dec->checksum = byte;
-        return SCOUT_ERR_EMPTY;
-      }
-      if (byte == 0u) {
-        dec->stats.flow_control++;
-        dec->state = LINK_DEC_WAIT_START;
-        return SCOUT_ERR_EMPTY;
-      }
-      if (byte < LINK_HEADER_SIZE || byte > LINK_MTU) {
-        dec->stats.bad_length++;
-        dec->state = LINK_DEC_WAIT_START;
-        return SCOUT_ERR_FORMAT;
-      }
-      dec->length = byte;
-      dec->index = 0;
-      dec->checksum ^= byte;
-      dec->state = LINK_DEC_PAYLOAD;
-      return SCOUT_ERR_EMPTY;
+      return link_dec_length(dec, byte);
     case LINK_DEC_PAYLOAD:
-      // The length check above keeps index < length <= LINK_MTU; the guard below keeps a
-      // corrupted decoder struct in bounds too.
-      if (dec->index >= LINK_MTU || dec->length > LINK_MTU || dec->index >= dec->length) {
-        dec->state = LINK_DEC_WAIT_START;
-        dec->stats.bad_length++;
-        return SCOUT_ERR_FORMAT;
-      }
-      dec->payload[dec->index++] = byte;
-      dec->checksum ^= byte;
-      if (dec->index == dec->length) {
-        dec->state = LINK_DEC_CHECKSUM;
-      }
-      return SCOUT_ERR_EMPTY;
+      return link_dec_payload(dec, byte);
     case LINK_DEC_CHECKSUM:
-      dec->state = LINK_DEC_WAIT_START;
-      if (byte != dec->checksum) {
-        dec->stats.bad_checksum++;
-        return SCOUT_ERR_CHECKSUM;
-      }
-      if (dec->length < LINK_HEADER_SIZE || dec->length > LINK_MTU) {
-        dec->stats.bad_length++;
-        return SCOUT_ERR_FORMAT;
-      }
-      {
-        link_route_t route;
-        if (link_route_unpack(dec->payload, &route) != SCOUT_OK) {
-          dec->stats.bad_header++;
-          return SCOUT_ERR_FORMAT;
-        }
-        pkt->route = route;
-      }
-      pkt->length = (uint8_t)(dec->length - LINK_HEADER_SIZE);
-      for (size_t i = 0; i < pkt->length; ++i) {
-        pkt->data[i] = dec->payload[LINK_HEADER_SIZE + i];
-      }
-      dec->stats.frames_ok++;
-      return SCOUT_OK;
+      return link_dec_checksum(dec, byte, pkt);
   }
   // An out-of-range state (corrupted struct) restarts the search.
   dec->state = LINK_DEC_WAIT_START;
