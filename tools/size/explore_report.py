@@ -99,20 +99,18 @@ def deepest(root, frames, kinds, edges, errors):
     return memo.get(root, 0), path_of.get(root, [root])
 
 
-def main():
+def parse_args():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("build_dir")
     ap.add_argument("--text-limit", type=int, default=12 * 1024)
     ap.add_argument("--ram-limit", type=int, default=1024)
     ap.add_argument("--stack-limit", type=int, default=512)
     ap.add_argument("--size-tool", default="arm-none-eabi-size")
-    a = ap.parse_args()
+    return ap.parse_args()
 
-    lib = os.path.join(a.build_dir, "lib", "libexplore.a")
-    if not os.path.isfile(lib):
-        print("explore_report: %s not found (build the stm32 preset first)" % lib, file=sys.stderr)
-        return 2
-    ok = True
+
+def report_sizes(a, lib):
+    """Per-object and total sizes of libexplore.a against the budgets; True when within them."""
     rows = lib_sizes(a.size_tool, lib)
     print("libexplore.a (stm32, MinSizeRel), bytes:")
     print("  %7s %6s %6s  %s" % ("text", "data", "bss", "object"))
@@ -125,19 +123,25 @@ def main():
     print("  %7d %6d %6d  total" % (text, data, bss))
     print("  .text      %6d / %d %s" % (text, a.text_limit, "ok" if text <= a.text_limit else "OVER"))
     print("  .data+.bss %6d / %d %s" % (data + bss, a.ram_limit, "ok" if data + bss <= a.ram_limit else "OVER"))
-    ok = ok and text <= a.text_limit and data + bss <= a.ram_limit
+    return text <= a.text_limit and data + bss <= a.ram_limit
 
+
+def report_common(a):
+    """Text of the shared-core objects the library calls (informative, no budget)."""
     common = os.path.join(a.build_dir, "lib", "libscout_common.a")
     if os.path.isfile(common):
         used = [r for r in lib_sizes(a.size_tool, common) if re.match(r"(angle|rng)\.c", r[3])]
         extra = sum(r[0] for r in used)
         print("  + scout_common objects it calls (angle, rng): text %d" % extra)
 
+
+def report_stack(a):
+    """Deepest stack of one ROOT call against the budget; True when within it, None without a graph."""
     dirs = [os.path.join(a.build_dir, "stm32_host"), os.path.join(a.build_dir, "common")]
     frames, kinds, edges = load_graph(dirs)
     if ROOT not in frames:
         print("explore_report: no call graph for %s (missing -fcallgraph-info=su?)" % ROOT, file=sys.stderr)
-        return 2
+        return None
     errors = []
     depth, path = deepest(ROOT, frames, kinds, edges, errors)
     print("stack of one %s call (-fstack-usage frames along the deepest call chain):" % ROOT)
@@ -148,7 +152,21 @@ def main():
     print("  %5d  total / %d %s" % (depth, a.stack_limit, "ok" if depth < a.stack_limit else "OVER"))
     for e in errors:
         print("  error: " + e)
-    ok = ok and depth < a.stack_limit and not errors
+    return depth < a.stack_limit and not errors
+
+
+def main():
+    a = parse_args()
+    lib = os.path.join(a.build_dir, "lib", "libexplore.a")
+    if not os.path.isfile(lib):
+        print("explore_report: %s not found (build the stm32 preset first)" % lib, file=sys.stderr)
+        return 2
+    ok = report_sizes(a, lib)
+    report_common(a)
+    stack_ok = report_stack(a)
+    if stack_ok is None:
+        return 2
+    ok = ok and stack_ok
     print("explore budget: " + ("ok" if ok else "FAILED"))
     return 0 if ok else 1
 
