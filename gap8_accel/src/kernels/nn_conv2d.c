@@ -32,13 +32,8 @@ scout_status_t nn_conv2d_s8_range(const nn_conv_params_t *params,
                                   const nn_dims_t *output_dims, int8_t *output,
                                   const nn_range_t *range, const nn_scratch_t *scratch) {
   (void)scratch;
-  if (quant == NULL || quant->multiplier == NULL || quant->shift == NULL || input == NULL ||
-      filter == NULL || output == NULL ||
-      nn_conv2d_s8_prepare(params, input_dims, filter_dims, output_dims) != SCOUT_OK ||
-      !nn_range_valid(range, output_dims)) {
-    return SCOUT_ERR_ARG;
-  }
-  if (!nn_per_channel_valid(quant, range->ch_begin, range->ch_end)) {
+  if (nn_conv2d_s8_prepare(params, input_dims, filter_dims, output_dims) != SCOUT_OK ||
+      !nn_conv_args_valid(quant, input, filter, output, range, output_dims)) {
     return SCOUT_ERR_ARG;
   }
   const int32_t in_h = input_dims->h, in_w = input_dims->w, in_c = input_dims->c;

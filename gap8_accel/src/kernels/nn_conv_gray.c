@@ -34,10 +34,8 @@ scout_status_t nn_conv_gray_s8_range(const nn_conv_params_t *params,
                                      const nn_dims_t *filter_dims, const int16_t *filter,
                                      const int32_t *bias, const nn_dims_t *output_dims,
                                      int8_t *output, const nn_range_t *range) {
-  if (quant == NULL || input == NULL || filter == NULL || output == NULL ||
-      nn_conv_gray_s8_prepare(params, input_dims, filter_dims, output_dims) != SCOUT_OK ||
-      !nn_range_valid(range, output_dims) ||
-      !nn_per_channel_valid(quant, range->ch_begin, range->ch_end)) {
+  if (nn_conv_gray_s8_prepare(params, input_dims, filter_dims, output_dims) != SCOUT_OK ||
+      !nn_conv_args_valid(quant, input, filter, output, range, output_dims)) {
     return SCOUT_ERR_ARG;
   }
   const int32_t in_h = input_dims->h, in_w = input_dims->w;

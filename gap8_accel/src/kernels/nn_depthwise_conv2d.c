@@ -122,13 +122,8 @@ scout_status_t nn_depthwise_conv2d_s8_range(const nn_conv_params_t *params,
                                             int8_t *output, const nn_range_t *range,
                                             const nn_scratch_t *scratch) {
   (void)scratch;
-  if (quant == NULL || quant->multiplier == NULL || quant->shift == NULL || input == NULL ||
-      filter == NULL || output == NULL ||
-      nn_depthwise_conv2d_s8_prepare(params, input_dims, filter_dims, output_dims) != SCOUT_OK ||
-      !nn_range_valid(range, output_dims)) {
-    return SCOUT_ERR_ARG;
-  }
-  if (!nn_per_channel_valid(quant, range->ch_begin, range->ch_end)) {
+  if (nn_depthwise_conv2d_s8_prepare(params, input_dims, filter_dims, output_dims) != SCOUT_OK ||
+      !nn_conv_args_valid(quant, input, filter, output, range, output_dims)) {
     return SCOUT_ERR_ARG;
   }
   if (filter_dims->h == 3 && filter_dims->w == 3 && input_dims->c == output_dims->c &&

@@ -44,6 +44,14 @@ static inline bool nn_per_channel_valid(const nn_per_channel_quant_t *q, int32_t
   return true;
 }
 
+/* The argument check of every convolution entry (reference kernels and x86 tables), after its
+ * shape check (prepare) passed: data pointers present, the range inside out (rows of out->h,
+ * channels of out->c) and a valid requantization for each channel of the range. filter is
+ * int8 or, for the gray first convolution, int16. */
+bool nn_conv_args_valid(const nn_per_channel_quant_t *quant, const int8_t *input,
+                        const void *filter, const int8_t *output, const nn_range_t *range,
+                        const nn_dims_t *out);
+
 /* Shared by CONV_2D, DEPTHWISE_CONV_2D and 1x1: the parameters and the spatial geometry. */
 bool nn_conv_geometry_valid(const nn_conv_params_t *p, const nn_dims_t *in, int32_t kh, int32_t kw,
                             const nn_dims_t *out);

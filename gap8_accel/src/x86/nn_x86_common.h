@@ -4,17 +4,8 @@
 
 #include <string.h>
 
+#include "../kernels/nn_internal.h" /* nn_conv_args_valid: the argument check of every conv entry */
 #include "nn/nn_dispatch.h"
-
-/* Pointers present and range inside the output (rows of od->h, channels of od->c). */
-static inline int x86_conv_args_ok(const nn_per_channel_quant_t *quant, const int8_t *input,
-                                   const int8_t *filter, const int8_t *output,
-                                   const nn_range_t *range, const nn_dims_t *od) {
-  return quant != NULL && quant->multiplier != NULL && quant->shift != NULL && input != NULL &&
-         filter != NULL && output != NULL && range != NULL && range->row_begin >= 0 &&
-         range->row_begin <= range->row_end && range->row_end <= od->h && range->ch_begin >= 0 &&
-         range->ch_begin <= range->ch_end && range->ch_end <= od->c;
-}
 
 /* One input row of the 1-channel first convolution as int16 x - zp: row y of the frame in_b
  * (in_h rows of in_w samples) at offset pl, zeros in the padding and for rows outside the frame;

@@ -239,7 +239,7 @@ scout_status_t nn_x86_conv1x1_s8_range(const nn_conv_params_t *params,
                                output_dims, output, range, scratch);
   }
   if (nn_conv1x1_s8_prepare(params, input_dims, filter_dims, output_dims) != SCOUT_OK ||
-      !x86_conv_args_ok(quant, input, filter, output, range, output_dims)) {
+      !nn_conv_args_valid(quant, input, filter, output, range, output_dims)) {
     return SCOUT_ERR_ARG;
   }
   return conv_run(params, quant, input_dims, input, filter_dims, filter, output_dims, output, range,
@@ -257,7 +257,7 @@ scout_status_t nn_x86_conv2d_s8_range(const nn_conv_params_t *params,
     return nn_conv2d_s8_range(params, quant, input_dims, input, filter_dims, filter, bias,
                               output_dims, output, range, scratch);
   }
-  if (!x86_conv_args_ok(quant, input, filter, output, range, output_dims)) {
+  if (!nn_conv_args_valid(quant, input, filter, output, range, output_dims)) {
     return SCOUT_ERR_ARG;
   }
   const int pointwise =

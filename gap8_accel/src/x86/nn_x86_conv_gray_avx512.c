@@ -24,17 +24,9 @@ scout_status_t nn_x86z_conv_gray_s8_range(const nn_conv_params_t *params,
     return nn_x86_conv_gray_s8_range(params, quant, input_dims, input, filter_dims, filter, bias,
                                      output_dims, output, range);
   }
-  if (quant == NULL || input == NULL || filter == NULL || output == NULL ||
-      nn_conv_gray_s8_prepare(params, input_dims, filter_dims, output_dims) != SCOUT_OK ||
-      range->row_begin < 0 || range->row_begin > range->row_end ||
-      range->row_end > output_dims->h || range->ch_begin < 0 || range->ch_begin > range->ch_end ||
-      range->ch_end > output_dims->c) {
+  if (nn_conv_gray_s8_prepare(params, input_dims, filter_dims, output_dims) != SCOUT_OK ||
+      !nn_conv_args_valid(quant, input, filter, output, range, output_dims)) {
     return SCOUT_ERR_ARG;
-  }
-  for (int32_t c = range->ch_begin; c < range->ch_end; ++c) {
-    if (quant->multiplier[c] < 0 || quant->shift[c] < -31 || quant->shift[c] > 30) {
-      return SCOUT_ERR_ARG;
-    }
   }
   const int32_t k_h = filter_dims->h, k_w = filter_dims->w, taps = k_h * k_w;
   const int32_t pr = (k_w + 1) / 2, pairs = k_h * pr;

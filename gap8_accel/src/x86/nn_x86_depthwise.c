@@ -7,6 +7,7 @@
 
 #include "nn/nn_depthwise_conv2d.h"
 #include "nn_x86.h"
+#include "nn_x86_common.h"
 #include "nn_x86_requant.h"
 #include "scout/qmath.h"
 
@@ -412,10 +413,7 @@ scout_status_t DW_RANGE_FN(const nn_conv_params_t *params, const nn_per_channel_
     return nn_depthwise_conv2d_s8_range(params, quant, input_dims, input, filter_dims, filter, bias,
                                         output_dims, output, range, scratch);
   }
-  if (quant == NULL || quant->multiplier == NULL || quant->shift == NULL || input == NULL ||
-      filter == NULL || output == NULL || range == NULL || range->row_begin < 0 ||
-      range->row_begin > range->row_end || range->row_end > output_dims->h || range->ch_begin < 0 ||
-      range->ch_begin > range->ch_end || range->ch_end > output_dims->c) {
+  if (!nn_conv_args_valid(quant, input, filter, output, range, output_dims)) {
     return SCOUT_ERR_ARG;
   }
   dw_header_t h;

@@ -647,13 +647,101 @@ static void test_bad_packed(void) {
   UT_EQ(dn, 0); /* not a depthwise layer */
 }
 
+/* Every conv entry of the table checks the requantization of each channel of its range (shift
+ * in [-31, 30], multiplier >= 0) and refuses a bad one with SCOUT_ERR_ARG, on the SIMD path
+ * too; a bad channel outside the range is not read. */
+static int32_t quant_status(const layer_t *l, const int8_t *w, const nn_range_t *r) {
+  nn_conv_range_fn_t fn;
+  nn_pack_size_fn_t size;
+  nn_pack_fn_t pack;
+  fast_hooks(l, &fn, &size, &pack);
+  return (int32_t)fn(&l->p, &l->q, &l->in, l->input, &l->filter, w, l->bias, &l->out, g_got, r,
+                     NULL);
+}
+
+static void fixed_layer(layer_t *l, op_kind_t kind, nn_dims_t in, nn_dims_t filter, nn_dims_t out) {
+  memset(l, 0, sizeof *l);
+  l->kind = kind;
+  l->in = in;
+  l->filter = filter;
+  l->out = out;
+  l->p = (nn_conv_params_t){3, -2, 1, 1, 1, 1, 0, 0, {-128, 127}};
+  random_bytes(g_in, nn_dims_count(&in), -128, 127);
+  random_bytes(g_w, nn_dims_count(&filter), -127, 127);
+  for (int32_t i = 0; i < out.c; ++i) {
+    g_mult[i] = 1 << 30;
+    g_shift[i] = -5;
+    g_bias[i] = i * 100;
+  }
+  l->q = (nn_per_channel_quant_t){g_mult, g_shift};
+  l->input = g_in;
+  l->weights = g_w;
+  l->bias = g_bias;
+}
+
+static void expect_quant_checked(const layer_t *l, const char *what) {
+  const int8_t *w = fast_weights(l);
+  const nn_range_t all = nn_range_all(&l->out), upper = {0, l->out.h, 4, l->out.c};
+  UT_EQ(quant_status(l, w, &all), SCOUT_OK);
+  g_shift[3] = 31;
+  const int32_t bad_shift = quant_status(l, w, &all);
+  const int32_t outside = quant_status(l, w, &upper);
+  g_shift[3] = -32;
+  const int32_t low_shift = quant_status(l, w, &all);
+  g_shift[3] = -5;
+  g_mult[3] = -1;
+  const int32_t bad_mult = quant_status(l, w, &all);
+  g_mult[3] = 1 << 30;
+  if (bad_shift != SCOUT_ERR_ARG || low_shift != SCOUT_ERR_ARG || bad_mult != SCOUT_ERR_ARG ||
+      outside != SCOUT_OK) {
+    ut_print("bad per-channel quantization accepted by ");
+    ut_print(what);
+    ut_print("\n");
+  }
+  UT_EQ(bad_shift, SCOUT_ERR_ARG);
+  UT_EQ(low_shift, SCOUT_ERR_ARG);
+  UT_EQ(bad_mult, SCOUT_ERR_ARG);
+  UT_EQ(outside, SCOUT_OK);
+}
+
+static void test_bad_per_channel_quant(void) {
+  rng_seed(&g_rng, 707);
+  layer_t l;
+  fixed_layer(&l, OP_1X1, (nn_dims_t){1, 6, 6, 16}, (nn_dims_t){8, 1, 1, 16},
+              (nn_dims_t){1, 6, 6, 8});
+  expect_quant_checked(&l, "conv1x1");
+  fixed_layer(&l, OP_CONV, (nn_dims_t){1, 8, 8, 4}, (nn_dims_t){8, 3, 3, 4},
+              (nn_dims_t){1, 6, 6, 8});
+  expect_quant_checked(&l, "conv2d");
+  fixed_layer(&l, OP_DW, (nn_dims_t){1, 8, 8, 16}, (nn_dims_t){1, 3, 3, 16},
+              (nn_dims_t){1, 6, 6, 16});
+  expect_quant_checked(&l, "depthwise");
+  /* The gray first convolution (int16 folded weights, 1-channel input). */
+  const nn_dims_t gi = {1, 8, 8, 1}, gf = {8, 3, 3, 1}, go = {1, 6, 6, 8};
+  fixed_layer(&l, OP_CONV, gi, gf, go);
+  UT_EQ(nn_conv_gray_fold(&gf, g_w, g_w16), SCOUT_OK);
+  const nn_range_t all = nn_range_all(&go), upper = {0, 6, 4, 8};
+  UT_EQ(g_fast->conv_gray(&l.p, &l.q, &gi, g_in, &gf, g_w16, g_bias, &go, g_got, &all), SCOUT_OK);
+  g_shift[3] = 31;
+  UT_EQ(g_fast->conv_gray(&l.p, &l.q, &gi, g_in, &gf, g_w16, g_bias, &go, g_got, &all),
+        SCOUT_ERR_ARG);
+  UT_EQ(g_fast->conv_gray(&l.p, &l.q, &gi, g_in, &gf, g_w16, g_bias, &go, g_got, &upper), SCOUT_OK);
+  g_shift[3] = -5;
+  g_mult[3] = -1;
+  UT_EQ(g_fast->conv_gray(&l.p, &l.q, &gi, g_in, &gf, g_w16, g_bias, &go, g_got, &all),
+        SCOUT_ERR_ARG);
+  g_mult[3] = 1 << 30;
+}
+
 int main(void) {
   static const ut_case_t which[] = {UT_CASE(test_which_path)};
   static const ut_case_t cases[] = {
-      UT_CASE(test_random_conv1x1),   UT_CASE(test_deep_conv1x1),    UT_CASE(test_random_conv2d),
-      UT_CASE(test_random_depthwise), UT_CASE(test_random_add),      UT_CASE(test_golden_conv),
-      UT_CASE(test_golden_add),       UT_CASE(test_bad_packed),      UT_CASE(test_ssd_sized_layers),
-      UT_CASE(test_any_geometry),     UT_CASE(test_gray_first_conv),
+      UT_CASE(test_random_conv1x1),   UT_CASE(test_deep_conv1x1),
+      UT_CASE(test_random_conv2d),    UT_CASE(test_random_depthwise),
+      UT_CASE(test_random_add),       UT_CASE(test_golden_conv),
+      UT_CASE(test_golden_add),       UT_CASE(test_bad_packed),
+      UT_CASE(test_ssd_sized_layers), UT_CASE(test_any_geometry),
+      UT_CASE(test_gray_first_conv),  UT_CASE(test_bad_per_channel_quant),
   };
   int rc = ut_run("nn_fast", which, UT_COUNT(which));
   /* Every table this CPU runs; without SIMD the reference table checks itself. */
