@@ -20,6 +20,13 @@ if(SCOUT_PLATFORM STREQUAL "stm32")
   target_compile_definitions(explore_property PRIVATE EXPLORE_PROPERTY_STEPS=1000000u)
 endif()
 
+# Target map and link receiver (detections -> floor positions), same log on host and M4.
+scout_add_unit_test(explore_target_map
+  SOURCES test_target_map.c
+  LIBS explore
+  PLATFORMS host stm32
+  TIMEOUT 60)
+
 if(SCOUT_PLATFORM STREQUAL "host")
   add_library(explore_header_cxx OBJECT header_check.cpp)
   target_link_libraries(explore_header_cxx PRIVATE explore)

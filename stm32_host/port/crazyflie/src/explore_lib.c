@@ -11,5 +11,8 @@
 #include "../../../src/explore_turn.c"
 #include "../../../src/explore_wall.c"
 #include "../../../src/explore_supervisor.c"
+#include "../../../src/target_map.c"
+#include "../../../src/target_link.c"
 #include "../../../../common/src/angle.c"
+#include "../../../../common/src/link.c"
 #include "../../../../common/src/rng.c"
