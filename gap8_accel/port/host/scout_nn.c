@@ -118,122 +118,346 @@ static const char *region_name(uint8_t r) {
   return r == NN_REGION_L2 ? "L2" : r == NN_REGION_L3 ? "L3" : "-";
 }
 
-static int cmd_info(int argc, char **argv) {
-  const char *path = NULL;
-  int json = 0;
-  unsigned long l2 = 0, l1 = 0;
-  for (int i = 0; i < argc; ++i) {
-    if (strcmp(argv[i], "--json") == 0) {
-      json = 1;
-    } else if ((strcmp(argv[i], "--l2") == 0 || strcmp(argv[i], "--l1") == 0) && i + 1 < argc) {
-      char *end = NULL;
-      unsigned long v = strtoul(argv[i + 1], &end, 10);
-      if (end == argv[i + 1] || *end != '\0' || v == 0 || v > 0x7FFFFFFFul) {
-        return fail_usage("--l1/--l2 need a positive byte count");
-      }
-      if (argv[i][3] == '2') {
-        l2 = v;
-      } else {
-        l1 = v;
-      }
-      ++i;
-    } else if (argv[i][0] == '-') {
-      return fail_usage("unknown option for info");
-    } else if (path == NULL) {
-      path = argv[i];
-    } else {
-      return fail_usage("info takes one model");
-    }
-  }
-  if (path == NULL) {
-    return fail_usage("info needs a model");
-  }
-  loaded_t L;
-  if (load(path, (uint32_t)l2, (uint32_t)l1, &L) != 0) {
-    unload(&L);
-    return 1;
-  }
-  const nn_model_t *m = &L.model;
-  const nn_plan_t *p = L.plan;
-  uint64_t macs = 0, params = 0;
-  FILE *o = stdout;
-  if (json) {
-    fprintf(o, "{\n  \"model\": \"%s\",\n  \"layers\": [\n", path);
-  } else {
-    fprintf(o, "%-4s %-18s %-16s %-16s %9s %11s %6s %5s %5s %6s %-3s\n", "#", "op", "input",
-            "output", "params", "MACs", "tiles", "rows", "ch", "L1", "out");
-  }
-  for (uint32_t li = 0; li < m->header->num_layers; ++li) {
-    const nn_model_layer_t *l = &m->layers[li];
-    const nn_model_tensor_t *in = &m->tensors[nn_model_layer_input(m, l, 0)];
-    const nn_model_tensor_t *out = &m->tensors[l->output];
-    const nn_plan_layer_t *pl = &p->layers[li];
-    uint64_t lm = nn_model_layer_macs(m, l);
-    uint32_t lp = nn_model_layer_params(m, l);
-    macs += lm;
-    params += lp;
-    if (json) {
-      fprintf(o, "    {\"index\": %u, \"op\": \"%s\", \"inputs\": [", li, nn_model_op_name(l->op));
-      for (uint32_t k = 0; k < l->num_inputs; ++k) {
-        fputs(k ? ", " : "", o);
-        print_shape(o, &m->tensors[nn_model_layer_input(m, l, k)], 1);
-      }
-      fputs("], \"output\": ", o);
-      print_shape(o, out, 1);
-      fprintf(o, ", \"output_tensor\": %u, \"params\": %u, \"macs\": %llu", l->output, lp,
-              (unsigned long long)lm);
-      if (l->op == NN_OP_CONV_2D || l->op == NN_OP_DEPTHWISE_CONV_2D) {
-        fprintf(o,
-                ", \"kernel\": [%u, %u], \"stride\": [%u, %u], \"pads\": [%d, %d, %d, %d], "
-                "\"act\": [%d, %d]",
-                l->kernel_h, l->kernel_w, l->stride_h, l->stride_w, l->pad_top, l->pad_left,
-                l->pad_bottom, l->pad_right, l->act_min, l->act_max);
-      }
-      fprintf(o,
-              ", \"tiles\": %u, \"tile_rows\": %u, \"tile_ch\": %u, \"tile_elems\": %u, "
-              "\"l1_bytes\": %u, "
-              "\"l3_bytes\": %u, \"output_region\": \"%s\", \"output_offset\": %u}%s\n",
-              pl->tiles, pl->tile_rows, pl->tile_ch, pl->tile_elems, pl->l1_bytes, pl->l3_bytes,
-              region_name(p->tensors[l->output].region), p->tensors[l->output].offset,
-              li + 1 < m->header->num_layers ? "," : "");
-    } else {
-      char a[32], b[32];
-      snprintf(a, sizeof a, "%dx%dx%dx%d", in->dims[0], in->dims[1], in->dims[2], in->dims[3]);
-      snprintf(b, sizeof b, "%dx%dx%dx%d", out->dims[0], out->dims[1], out->dims[2], out->dims[3]);
-      fprintf(o, "%-4u %-18s %-16s %-16s %9u %11llu %6u %5u %5u %6u %-3s\n", li,
-              nn_model_op_name(l->op), a, b, lp, (unsigned long long)lm, pl->tiles, pl->tile_rows,
-              pl->tile_ch, pl->l1_bytes, region_name(p->tensors[l->output].region));
-    }
-  }
-  size_t arena = nn_engine_arena_size(m, p);
-  const nn_model_tensor_t *in = &m->tensors[m->header->input_tensor];
-  if (json) {
-    fprintf(o,
-            "  ],\n  \"num_layers\": %u,\n  \"num_tensors\": %u,\n  \"input\": [%d, %d, %d, %d],\n"
-            "  \"anchors\": %u,\n  \"classes\": %u,\n  \"params\": %llu,\n  \"macs\": %llu,\n"
-            "  \"l2_budget_bytes\": %u,\n  \"l1_budget_bytes\": %u,\n  \"l2_peak_bytes\": %u,\n"
-            "  \"l3_peak_bytes\": %u,\n  \"l3_tensors\": %u,\n  \"l1_peak_bytes\": %u,\n"
-            "  \"l3_traffic_bytes\": %llu,\n  \"total_tiles\": %u,\n  \"arena_bytes\": %zu\n}\n",
-            m->header->num_layers, m->header->num_tensors, in->dims[0], in->dims[1], in->dims[2],
-            in->dims[3], m->ssd->num_anchors, m->ssd->num_classes, (unsigned long long)params,
-            (unsigned long long)macs, p->l2_budget, p->l1_budget, p->l2_peak_bytes,
-            p->l3_peak_bytes, p->l3_tensors, p->l1_peak_bytes,
-            (unsigned long long)p->l3_traffic_bytes, p->total_tiles, arena);
-  } else {
-    fprintf(o, "\nlayers %u, tensors %u, input %dx%dx%dx%d, anchors %u, classes %u\n",
-            m->header->num_layers, m->header->num_tensors, in->dims[0], in->dims[1], in->dims[2],
-            in->dims[3], m->ssd->num_anchors, m->ssd->num_classes);
-    fprintf(o, "params %llu (%.2f M), macs %llu (%.1f M)\n", (unsigned long long)params,
-            (double)params / 1e6, (unsigned long long)macs, (double)macs / 1e6);
-    fprintf(o,
-            "memory plan: l2_peak_bytes %u (budget %u), l3_peak_bytes %u (%u tensors spilled), "
-            "l1_peak_bytes %u (budget %u), l3_traffic_bytes %llu, tiles %u, host arena %zu bytes\n",
-            p->l2_peak_bytes, p->l2_budget, p->l3_peak_bytes, p->l3_tensors, p->l1_peak_bytes,
-            p->l1_budget, (unsigned long long)p->l3_traffic_bytes, p->total_tiles, arena);
-  }
-  unload(&L);
+// ---- The command line: one option table per command over one cli_t ----------------------
+
+/// What the arguments of info, run and bench set.
+typedef struct cli {
+  const char *model;
+  const char *input, *out;  // run
+  nn_engine_options_t opt;  // run, bench
+  long threads, iters;      // run, bench; bench
+  unsigned long l2, l1;     // info; 0: the default budgets
+  int json, dump_all, no_gray;
+} cli_t;
+
+// Applies one option (its value when it takes one); 0, or the exit status after the usage.
+typedef int (*cli_apply_fn)(cli_t *c, const char *value);
+
+typedef struct cli_option {
+  const char *name;
+  int takes_value;
+  cli_apply_fn apply;
+} cli_option_t;
+
+typedef struct cli_command {
+  const cli_option_t *options;
+  size_t num_options;
+  const char *unknown;  // an unknown option or one without its value
+  const char *two_models;
+} cli_command_t;
+
+static cli_t cli_defaults(void) {
+  cli_t c;
+  memset(&c, 0, sizeof c);
+  c.opt = nn_engine_options_default();
+  c.threads = 1;
+  c.iters = 20;
+  return c;
+}
+
+static int opt_json(cli_t *c, const char *v) {
+  (void)v;
+  c->json = 1;
   return 0;
 }
+
+static int opt_gray(cli_t *c, const char *v) {
+  (void)v;
+  c->opt.gray_input = 1;
+  return 0;
+}
+
+static int opt_no_gray(cli_t *c, const char *v) {
+  (void)v;
+  c->no_gray = 1;
+  return 0;
+}
+
+static int opt_no_fuse(cli_t *c, const char *v) {
+  (void)v;
+  c->opt.fuse = 0;
+  return 0;
+}
+
+static int opt_dump_all(cli_t *c, const char *v) {
+  (void)v;
+  c->dump_all = 1;
+  return 0;
+}
+
+static int opt_input(cli_t *c, const char *v) {
+  c->input = v;
+  return 0;
+}
+
+static int opt_out(cli_t *c, const char *v) {
+  c->out = v;
+  return 0;
+}
+
+static int opt_kernels(cli_t *c, const char *v) {
+  if (strcmp(v, "ref") == 0) {
+    c->opt.kernels = NN_KERNELS_REF;
+  } else if (strcmp(v, "auto") == 0) {
+    c->opt.kernels = NN_KERNELS_AUTO;
+  } else {
+    return fail_usage("--kernels must be ref or auto");
+  }
+  return 0;
+}
+
+static int opt_path(cli_t *c, const char *v) {
+  if (strcmp(v, "reference") == 0) {
+    c->opt.path = NN_PATH_REFERENCE;
+  } else if (strcmp(v, "tiled") == 0) {
+    c->opt.path = NN_PATH_TILED;
+  } else {
+    return fail_usage("--path must be reference or tiled");
+  }
+  return 0;
+}
+
+// A whole decimal number in [lo, hi] (strtol: leading blanks and a sign are accepted).
+static int parse_long(const char *v, long lo, long hi, long *out) {
+  char *end = NULL;
+  long x = strtol(v, &end, 10);
+  *out = x;
+  return end != v && *end == '\0' && x >= lo && x <= hi;
+}
+
+static int opt_threads(cli_t *c, const char *v) {
+  if (!parse_long(v, 1, (long)NN_CLUSTER_MAX_CORES, &c->threads)) {
+    return fail_usage("--threads must be 1..8");
+  }
+  return 0;
+}
+
+static int opt_iters(cli_t *c, const char *v) {
+  if (!parse_long(v, 1, 100000, &c->iters)) {
+    return fail_usage("--iters must be 1..100000");
+  }
+  return 0;
+}
+
+static int parse_budget(const char *v, unsigned long *out) {
+  char *end = NULL;
+  unsigned long x = strtoul(v, &end, 10);
+  if (end == v || *end != '\0' || x == 0 || x > 0x7FFFFFFFul) {
+    return fail_usage("--l1/--l2 need a positive byte count");
+  }
+  *out = x;
+  return 0;
+}
+
+static int opt_l2(cli_t *c, const char *v) {
+  return parse_budget(v, &c->l2);
+}
+
+static int opt_l1(cli_t *c, const char *v) {
+  return parse_budget(v, &c->l1);
+}
+
+static const cli_option_t k_info_options[] = {
+    {"--json", 0, opt_json},
+    {"--l2", 1, opt_l2},
+    {"--l1", 1, opt_l1},
+};
+
+static const cli_option_t k_run_options[] = {
+    {"--input", 1, opt_input},     {"--out", 1, opt_out},         {"--kernels", 1, opt_kernels},
+    {"--threads", 1, opt_threads}, {"--path", 1, opt_path},       {"--dump-all", 0, opt_dump_all},
+    {"--no-gray", 0, opt_no_gray}, {"--no-fuse", 0, opt_no_fuse},
+};
+
+static const cli_option_t k_bench_options[] = {
+    {"--json", 0, opt_json},       {"--gray", 0, opt_gray},   {"--no-fuse", 0, opt_no_fuse},
+    {"--threads", 1, opt_threads}, {"--iters", 1, opt_iters}, {"--path", 1, opt_path},
+    {"--kernels", 1, opt_kernels},
+};
+
+#define CLI_COMMAND(table, name, unknown_suffix)                                        \
+  {                                                                                     \
+    table, sizeof(table) / sizeof(table[0]), "unknown option for " name unknown_suffix, \
+        name " takes one model"                                                         \
+  }
+
+static const cli_command_t k_info_cli = CLI_COMMAND(k_info_options, "info", "");
+static const cli_command_t k_run_cli = CLI_COMMAND(k_run_options, "run", " (or a missing value)");
+static const cli_command_t k_bench_cli =
+    CLI_COMMAND(k_bench_options, "bench", " (or a missing value)");
+
+static const cli_option_t *cli_find(const cli_command_t *cmd, const char *name) {
+  for (size_t k = 0; k < cmd->num_options; ++k) {
+    if (strcmp(cmd->options[k].name, name) == 0) {
+      return &cmd->options[k];
+    }
+  }
+  return NULL;
+}
+
+// Fills `c` from argv; 0, or the exit status (2) after the usage on the first bad argument.
+static int cli_parse(const cli_command_t *cmd, int argc, char **argv, cli_t *c) {
+  for (int i = 0; i < argc; ++i) {
+    const char *a = argv[i];
+    const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+    const cli_option_t *o = cli_find(cmd, a);
+    if (o != NULL && (!o->takes_value || v != NULL)) {
+      int rc = o->apply(c, v);
+      if (rc != 0) {
+        return rc;
+      }
+      i += o->takes_value;
+    } else if (a[0] == '-') {
+      return fail_usage(cmd->unknown);
+    } else if (c->model == NULL) {
+      c->model = a;
+    } else {
+      return fail_usage(cmd->two_models);
+    }
+  }
+  return 0;
+}
+
+// ---- info: per-layer table (or JSON) and totals ----------------------------------------------
+
+typedef struct info_ctx {
+  const cli_t *cli;
+  loaded_t L;
+  FILE *o;
+  uint64_t macs, params;
+} info_ctx_t;
+
+static void info_header(info_ctx_t *x) {
+  if (x->cli->json) {
+    fprintf(x->o, "{\n  \"model\": \"%s\",\n  \"layers\": [\n", x->cli->model);
+  } else {
+    fprintf(x->o, "%-4s %-18s %-16s %-16s %9s %11s %6s %5s %5s %6s %-3s\n", "#", "op", "input",
+            "output", "params", "MACs", "tiles", "rows", "ch", "L1", "out");
+  }
+}
+
+static void info_layer_json(const info_ctx_t *x, uint32_t li, uint64_t lm, uint32_t lp) {
+  const nn_model_t *m = &x->L.model;
+  const nn_plan_t *p = x->L.plan;
+  const nn_model_layer_t *l = &m->layers[li];
+  const nn_plan_layer_t *pl = &p->layers[li];
+  FILE *o = x->o;
+  fprintf(o, "    {\"index\": %u, \"op\": \"%s\", \"inputs\": [", li, nn_model_op_name(l->op));
+  for (uint32_t k = 0; k < l->num_inputs; ++k) {
+    fputs(k ? ", " : "", o);
+    print_shape(o, &m->tensors[nn_model_layer_input(m, l, k)], 1);
+  }
+  fputs("], \"output\": ", o);
+  print_shape(o, &m->tensors[l->output], 1);
+  fprintf(o, ", \"output_tensor\": %u, \"params\": %u, \"macs\": %llu", l->output, lp,
+          (unsigned long long)lm);
+  if (l->op == NN_OP_CONV_2D || l->op == NN_OP_DEPTHWISE_CONV_2D) {
+    fprintf(o,
+            ", \"kernel\": [%u, %u], \"stride\": [%u, %u], \"pads\": [%d, %d, %d, %d], "
+            "\"act\": [%d, %d]",
+            l->kernel_h, l->kernel_w, l->stride_h, l->stride_w, l->pad_top, l->pad_left,
+            l->pad_bottom, l->pad_right, l->act_min, l->act_max);
+  }
+  fprintf(o,
+          ", \"tiles\": %u, \"tile_rows\": %u, \"tile_ch\": %u, \"tile_elems\": %u, "
+          "\"l1_bytes\": %u, "
+          "\"l3_bytes\": %u, \"output_region\": \"%s\", \"output_offset\": %u}%s\n",
+          pl->tiles, pl->tile_rows, pl->tile_ch, pl->tile_elems, pl->l1_bytes, pl->l3_bytes,
+          region_name(p->tensors[l->output].region), p->tensors[l->output].offset,
+          li + 1 < m->header->num_layers ? "," : "");
+}
+
+static void info_layer_text(const info_ctx_t *x, uint32_t li, uint64_t lm, uint32_t lp) {
+  const nn_model_t *m = &x->L.model;
+  const nn_plan_t *p = x->L.plan;
+  const nn_model_layer_t *l = &m->layers[li];
+  const nn_model_tensor_t *in = &m->tensors[nn_model_layer_input(m, l, 0)];
+  const nn_model_tensor_t *out = &m->tensors[l->output];
+  const nn_plan_layer_t *pl = &p->layers[li];
+  char a[32], b[32];
+  snprintf(a, sizeof a, "%dx%dx%dx%d", in->dims[0], in->dims[1], in->dims[2], in->dims[3]);
+  snprintf(b, sizeof b, "%dx%dx%dx%d", out->dims[0], out->dims[1], out->dims[2], out->dims[3]);
+  fprintf(x->o, "%-4u %-18s %-16s %-16s %9u %11llu %6u %5u %5u %6u %-3s\n", li,
+          nn_model_op_name(l->op), a, b, lp, (unsigned long long)lm, pl->tiles, pl->tile_rows,
+          pl->tile_ch, pl->l1_bytes, region_name(p->tensors[l->output].region));
+}
+
+static void info_layers(info_ctx_t *x) {
+  const nn_model_t *m = &x->L.model;
+  for (uint32_t li = 0; li < m->header->num_layers; ++li) {
+    const nn_model_layer_t *l = &m->layers[li];
+    uint64_t lm = nn_model_layer_macs(m, l);
+    uint32_t lp = nn_model_layer_params(m, l);
+    x->macs += lm;
+    x->params += lp;
+    if (x->cli->json) {
+      info_layer_json(x, li, lm, lp);
+    } else {
+      info_layer_text(x, li, lm, lp);
+    }
+  }
+}
+
+static void info_totals_json(const info_ctx_t *x, size_t arena) {
+  const nn_model_t *m = &x->L.model;
+  const nn_plan_t *p = x->L.plan;
+  const nn_model_tensor_t *in = &m->tensors[m->header->input_tensor];
+  fprintf(x->o,
+          "  ],\n  \"num_layers\": %u,\n  \"num_tensors\": %u,\n  \"input\": [%d, %d, %d, %d],\n"
+          "  \"anchors\": %u,\n  \"classes\": %u,\n  \"params\": %llu,\n  \"macs\": %llu,\n"
+          "  \"l2_budget_bytes\": %u,\n  \"l1_budget_bytes\": %u,\n  \"l2_peak_bytes\": %u,\n"
+          "  \"l3_peak_bytes\": %u,\n  \"l3_tensors\": %u,\n  \"l1_peak_bytes\": %u,\n"
+          "  \"l3_traffic_bytes\": %llu,\n  \"total_tiles\": %u,\n  \"arena_bytes\": %zu\n}\n",
+          m->header->num_layers, m->header->num_tensors, in->dims[0], in->dims[1], in->dims[2],
+          in->dims[3], m->ssd->num_anchors, m->ssd->num_classes, (unsigned long long)x->params,
+          (unsigned long long)x->macs, p->l2_budget, p->l1_budget, p->l2_peak_bytes,
+          p->l3_peak_bytes, p->l3_tensors, p->l1_peak_bytes,
+          (unsigned long long)p->l3_traffic_bytes, p->total_tiles, arena);
+}
+
+static void info_totals_text(const info_ctx_t *x, size_t arena) {
+  const nn_model_t *m = &x->L.model;
+  const nn_plan_t *p = x->L.plan;
+  const nn_model_tensor_t *in = &m->tensors[m->header->input_tensor];
+  fprintf(x->o, "\nlayers %u, tensors %u, input %dx%dx%dx%d, anchors %u, classes %u\n",
+          m->header->num_layers, m->header->num_tensors, in->dims[0], in->dims[1], in->dims[2],
+          in->dims[3], m->ssd->num_anchors, m->ssd->num_classes);
+  fprintf(x->o, "params %llu (%.2f M), macs %llu (%.1f M)\n", (unsigned long long)x->params,
+          (double)x->params / 1e6, (unsigned long long)x->macs, (double)x->macs / 1e6);
+  fprintf(x->o,
+          "memory plan: l2_peak_bytes %u (budget %u), l3_peak_bytes %u (%u tensors spilled), "
+          "l1_peak_bytes %u (budget %u), l3_traffic_bytes %llu, tiles %u, host arena %zu bytes\n",
+          p->l2_peak_bytes, p->l2_budget, p->l3_peak_bytes, p->l3_tensors, p->l1_peak_bytes,
+          p->l1_budget, (unsigned long long)p->l3_traffic_bytes, p->total_tiles, arena);
+}
+
+static int cmd_info(int argc, char **argv) {
+  cli_t c = cli_defaults();
+  int rc = cli_parse(&k_info_cli, argc, argv, &c);
+  if (rc != 0) {
+    return rc;
+  }
+  if (c.model == NULL) {
+    return fail_usage("info needs a model");
+  }
+  info_ctx_t x = {.cli = &c, .o = stdout};
+  if (load(c.model, (uint32_t)c.l2, (uint32_t)c.l1, &x.L) != 0) {
+    unload(&x.L);
+    return 1;
+  }
+  info_header(&x);
+  info_layers(&x);
+  size_t arena = nn_engine_arena_size(&x.L.model, x.L.plan);
+  if (c.json) {
+    info_totals_json(&x, arena);
+  } else {
+    info_totals_text(&x, arena);
+  }
+  unload(&x.L);
+  return 0;
+}
+
+// ---- run: one inference on a file, its outputs written to a folder --------------------------
 
 typedef struct dump {
   const char *dir;
@@ -265,148 +489,115 @@ static int is_frame(const char *path) {
   return n >= 4 && (strcmp(path + n - 4, ".pgm") == 0 || strcmp(path + n - 4, ".png") == 0);
 }
 
-static int cmd_run(int argc, char **argv) {
-  const char *path = NULL, *input = NULL, *out = NULL;
-  nn_engine_options_t opt = nn_engine_options_default();
-  long threads = 1;
-  int dump_all = 0, no_gray = 0;
-  for (int i = 0; i < argc; ++i) {
-    const char *a = argv[i];
-    const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-    if (strcmp(a, "--input") == 0 && v) {
-      input = v;
-      ++i;
-    } else if (strcmp(a, "--out") == 0 && v) {
-      out = v;
-      ++i;
-    } else if (strcmp(a, "--kernels") == 0 && v) {
-      if (strcmp(v, "ref") == 0) {
-        opt.kernels = NN_KERNELS_REF;
-      } else if (strcmp(v, "auto") == 0) {
-        opt.kernels = NN_KERNELS_AUTO;
-      } else {
-        return fail_usage("--kernels must be ref or auto");
-      }
-      ++i;
-    } else if (strcmp(a, "--threads") == 0 && v) {
-      char *end = NULL;
-      threads = strtol(v, &end, 10);
-      if (end == v || *end != '\0' || threads < 1 || threads > (long)NN_CLUSTER_MAX_CORES) {
-        return fail_usage("--threads must be 1..8");
-      }
-      ++i;
-    } else if (strcmp(a, "--path") == 0 && v) {
-      if (strcmp(v, "reference") == 0) {
-        opt.path = NN_PATH_REFERENCE;
-      } else if (strcmp(v, "tiled") == 0) {
-        opt.path = NN_PATH_TILED;
-      } else {
-        return fail_usage("--path must be reference or tiled");
-      }
-      ++i;
-    } else if (strcmp(a, "--dump-all") == 0) {
-      dump_all = 1;
-    } else if (strcmp(a, "--no-gray") == 0) {
-      no_gray = 1;
-    } else if (strcmp(a, "--no-fuse") == 0) {
-      opt.fuse = 0;
-    } else if (a[0] == '-') {
-      return fail_usage("unknown option for run (or a missing value)");
-    } else if (path == NULL) {
-      path = a;
-    } else {
-      return fail_usage("run takes one model");
-    }
-  }
-  if (path == NULL || input == NULL || out == NULL) {
-    return fail_usage("run needs MODEL.bin, --input and --out");
-  }
+enum { RUN_MAX_DETECTIONS = 100 };
+
+typedef struct run_ctx {
+  cli_t *cli;
   loaded_t L;
-  if (load(path, 0, 0, &L) != 0) {
-    unload(&L);
+  void *arena;
+  size_t arena_size;
+  nn_engine_t e;
+  dump_t dump;
+  nn_ssd_detection_t det[RUN_MAX_DETECTIONS];
+  int32_t count;
+  char msg[256];
+} run_ctx_t;
+
+static void *alloc_arena(size_t size) {
+  return aligned_alloc(16, (size + 15u) & ~(size_t)15u);
+}
+
+// Model, plan, arena, engine and the input tensor from the file.
+static int run_load(run_ctx_t *x) {
+  cli_t *c = x->cli;
+  if (load(c->model, 0, 0, &x->L) != 0) {
     return 1;
   }
-  int rc = 1;
-  size_t arena_size = nn_engine_arena_size(&L.model, L.plan);
-  void *arena = aligned_alloc(16, (arena_size + 15u) & ~(size_t)15u);
-  nn_engine_t e;
-  char msg[256];
-  dump_t d = {out, &L.model, 0};
-  if (arena == NULL) {
-    fprintf(stderr, "scout-nn: out of memory (%zu bytes of arena)\n", arena_size);
-    goto done;
+  x->arena_size = nn_engine_arena_size(&x->L.model, x->L.plan);
+  x->arena = alloc_arena(x->arena_size);
+  if (x->arena == NULL) {
+    fprintf(stderr, "scout-nn: out of memory (%zu bytes of arena)\n", x->arena_size);
+    return 1;
   }
   // A frame (not a tensor) is one grayscale image: give it once to the first convolution.
-  opt.gray_input = !no_gray && opt.path == NN_PATH_REFERENCE && is_frame(input) &&
-                   nn_engine_gray_supported(&L.model);
-  scout_status_t st =
-      nn_engine_init(&e, &L.model, L.plan, &opt, arena, arena_size, msg, sizeof msg);
-  if (st != SCOUT_OK) {
-    fprintf(stderr, "scout-nn: %s: %s\n", path, msg);
-    goto done;
+  c->opt.gray_input = !c->no_gray && c->opt.path == NN_PATH_REFERENCE && is_frame(c->input) &&
+                      nn_engine_gray_supported(&x->L.model);
+  if (nn_engine_init(&x->e, &x->L.model, x->L.plan, &c->opt, x->arena, x->arena_size, x->msg,
+                     sizeof x->msg) != SCOUT_OK) {
+    fprintf(stderr, "scout-nn: %s: %s\n", c->model, x->msg);
+    return 1;
   }
-  nn_model_tensor_t it = L.model.tensors[L.model.header->input_tensor];
-  it.dims[3] = nn_engine_input_channels(&e);
-  if (nn_image_load_input(input, &it, nn_engine_input(&e), msg, sizeof msg) != 0) {
-    fprintf(stderr, "scout-nn: %s: %s\n", input, msg);
-    goto done;
+  nn_model_tensor_t it = x->L.model.tensors[x->L.model.header->input_tensor];
+  it.dims[3] = nn_engine_input_channels(&x->e);
+  if (nn_image_load_input(c->input, &it, nn_engine_input(&x->e), x->msg, sizeof x->msg) != 0) {
+    fprintf(stderr, "scout-nn: %s: %s\n", c->input, x->msg);
+    return 1;
   }
-  if (make_dir(out) != 0) {
-    goto done;
+  return 0;
+}
+
+// The output folder, and its layers/ sub-folder with the per-layer callback for --dump-all.
+static int run_prepare_out(run_ctx_t *x) {
+  const cli_t *c = x->cli;
+  if (make_dir(c->out) != 0) {
+    return 1;
   }
-  if (dump_all) {
+  if (c->dump_all) {
     char sub[4096];
-    snprintf(sub, sizeof sub, "%s/layers", out);
+    snprintf(sub, sizeof sub, "%s/layers", c->out);
     if (make_dir(sub) != 0) {
-      goto done;
+      return 1;
     }
-    nn_engine_set_callback(&e, dump_layer, &d);
+    nn_engine_set_callback(&x->e, dump_layer, &x->dump);
   }
+  return 0;
+}
+
+static int run_infer(run_ctx_t *x) {
+  const cli_t *c = x->cli;
   // The tiled path always runs on the cluster; the reference path only splits its layers
   // over threads when there is more than one.
-  int cluster = opt.path == NN_PATH_TILED || threads > 1;
-  if (cluster && nn_cluster_open((uint32_t)threads) != SCOUT_OK) {
-    fprintf(stderr, "scout-nn: cannot open the cluster with %ld cores\n", threads);
-    goto done;
+  int cluster = c->opt.path == NN_PATH_TILED || c->threads > 1;
+  if (cluster && nn_cluster_open((uint32_t)c->threads) != SCOUT_OK) {
+    fprintf(stderr, "scout-nn: cannot open the cluster with %ld cores\n", c->threads);
+    return 1;
   }
-  st = nn_engine_run(&e);
+  scout_status_t st = nn_engine_run(&x->e);
   if (cluster) {
     nn_cluster_close();
   }
-  if (st != SCOUT_OK || d.failed) {
+  if (st != SCOUT_OK || x->dump.failed) {
     fprintf(stderr, "scout-nn: inference failed: %s\n",
-            d.failed ? "cannot write a layer dump" : scout_status_name(st));
-    goto done;
+            x->dump.failed ? "cannot write a layer dump" : scout_status_name(st));
+    return 1;
   }
-  nn_ssd_detection_t det[100];
-  int32_t count = 0;
-  st = nn_engine_detect(&e, det, 100, &count);
+  st = nn_engine_detect(&x->e, x->det, RUN_MAX_DETECTIONS, &x->count);
   if (st != SCOUT_OK) {
     fprintf(stderr, "scout-nn: post-processing failed: %s\n", scout_status_name(st));
-    goto done;
+    return 1;
   }
-  const nn_model_header_t *h = L.model.header;
+  return 0;
+}
+
+static int run_write_tensor(const run_ctx_t *x, const char *file, uint32_t tensor) {
   char p[4096];
-  snprintf(p, sizeof p, "%s/boxes.npy", out);
-  const nn_model_tensor_t *bt = &L.model.tensors[h->box_tensor],
-                          *stt = &L.model.tensors[h->score_tensor];
-  if (nn_image_write_npy(p, nn_engine_tensor(&e, h->box_tensor), bt->dims, bt->rank) != 0) {
-    goto done;
-  }
-  snprintf(p, sizeof p, "%s/scores.npy", out);
-  if (nn_image_write_npy(p, nn_engine_tensor(&e, h->score_tensor), stt->dims, stt->rank) != 0) {
-    goto done;
-  }
-  snprintf(p, sizeof p, "%s/detections.json", out);
+  const nn_model_tensor_t *t = &x->L.model.tensors[tensor];
+  snprintf(p, sizeof p, "%s/%s", x->cli->out, file);
+  return nn_image_write_npy(p, nn_engine_tensor(&x->e, tensor), t->dims, t->rank);
+}
+
+static int run_write_detections(const run_ctx_t *x) {
+  char p[4096];
+  snprintf(p, sizeof p, "%s/detections.json", x->cli->out);
   FILE *f = fopen(p, "w");
   if (f == NULL) {
     fprintf(stderr, "scout-nn: %s: %s\n", p, strerror(errno));
-    goto done;
+    return 1;
   }
   fprintf(f, "{\n  \"image_h\": %u,\n  \"image_w\": %u,\n  \"count\": %d,\n  \"detections\": [",
-          L.model.ssd->image_h, L.model.ssd->image_w, count);
-  for (int32_t k = 0; k < count; ++k) {
-    const nn_ssd_detection_t *q = &det[k];
+          x->L.model.ssd->image_h, x->L.model.ssd->image_w, x->count);
+  for (int32_t k = 0; k < x->count; ++k) {
+    const nn_ssd_detection_t *q = &x->det[k];
     fprintf(
         f,
         "%s\n    {\"class\": %d, \"score\": %.5f, \"anchor\": %d, \"box_px\": [%d, %d, %d, %d], "
@@ -417,13 +608,39 @@ static int cmd_run(int argc, char **argv) {
   }
   fprintf(f, "\n  ]\n}\n");
   fclose(f);
-  printf("scout-nn: %d detections -> %s\n", count, out);
-  rc = 0;
-done:
-  free(arena);
-  unload(&L);
+  return 0;
+}
+
+static int run_report(const run_ctx_t *x) {
+  const nn_model_header_t *h = x->L.model.header;
+  if (run_write_tensor(x, "boxes.npy", h->box_tensor) != 0 ||
+      run_write_tensor(x, "scores.npy", h->score_tensor) != 0 || run_write_detections(x) != 0) {
+    return 1;
+  }
+  printf("scout-nn: %d detections -> %s\n", x->count, x->cli->out);
+  return 0;
+}
+
+static int cmd_run(int argc, char **argv) {
+  cli_t c = cli_defaults();
+  int rc = cli_parse(&k_run_cli, argc, argv, &c);
+  if (rc != 0) {
+    return rc;
+  }
+  if (c.model == NULL || c.input == NULL || c.out == NULL) {
+    return fail_usage("run needs MODEL.bin, --input and --out");
+  }
+  run_ctx_t x;
+  memset(&x, 0, sizeof x);
+  x.cli = &c;
+  x.dump = (dump_t){c.out, &x.L.model, 0};
+  rc = run_load(&x) || run_prepare_out(&x) || run_infer(&x) || run_report(&x);
+  free(x.arena);
+  unload(&x.L);
   return rc;
 }
+
+// ---- bench: latency and per-layer profile on a pseudo-random input ------------------------
 
 static double now_ms(void) {
   struct timespec ts;
@@ -436,177 +653,185 @@ static int cmp_double(const void *a, const void *b) {
   return x < y ? -1 : x > y;
 }
 
-static int cmd_bench(int argc, char **argv) {
-  const char *path = NULL;
-  nn_engine_options_t opt = nn_engine_options_default();
-  long threads = 1, iters = 20;
-  int json = 0, tiled = 0;
-  for (int i = 0; i < argc; ++i) {
-    const char *a = argv[i];
-    const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-    char *end = NULL;
-    if (strcmp(a, "--json") == 0) {
-      json = 1;
-    } else if (strcmp(a, "--gray") == 0) {
-      opt.gray_input = 1;
-    } else if (strcmp(a, "--no-fuse") == 0) {
-      opt.fuse = 0;
-    } else if (strcmp(a, "--threads") == 0 && v) {
-      threads = strtol(v, &end, 10);
-      if (end == v || *end != '\0' || threads < 1 || threads > (long)NN_CLUSTER_MAX_CORES) {
-        return fail_usage("--threads must be 1..8");
-      }
-      ++i;
-    } else if (strcmp(a, "--iters") == 0 && v) {
-      iters = strtol(v, &end, 10);
-      if (end == v || *end != '\0' || iters < 1 || iters > 100000) {
-        return fail_usage("--iters must be 1..100000");
-      }
-      ++i;
-    } else if (strcmp(a, "--path") == 0 && v) {
-      if (strcmp(v, "reference") != 0 && strcmp(v, "tiled") != 0) {
-        return fail_usage("--path must be reference or tiled");
-      }
-      tiled = strcmp(v, "tiled") == 0;
-      ++i;
-    } else if (strcmp(a, "--kernels") == 0 && v) {
-      if (strcmp(v, "ref") != 0 && strcmp(v, "auto") != 0) {
-        return fail_usage("--kernels must be ref or auto");
-      }
-      opt.kernels = strcmp(v, "ref") == 0 ? NN_KERNELS_REF : NN_KERNELS_AUTO;
-      ++i;
-    } else if (a[0] == '-') {
-      return fail_usage("unknown option for bench (or a missing value)");
-    } else if (path == NULL) {
-      path = a;
-    } else {
-      return fail_usage("bench takes one model");
-    }
-  }
-  if (path == NULL) {
-    return fail_usage("bench needs a model");
-  }
-  opt.path = tiled ? NN_PATH_TILED : NN_PATH_REFERENCE;
+typedef struct bench_ctx {
+  const cli_t *cli;
   loaded_t L;
-  if (load(path, 0, 0, &L) != 0) {
-    unload(&L);
-    return 1;
-  }
-  int rc = 1;
-  uint32_t nl = L.model.header->num_layers;
-  size_t arena_size = nn_engine_arena_size(&L.model, L.plan);
-  void *arena = aligned_alloc(16, (arena_size + 15u) & ~(size_t)15u);
-  double *total = calloc((size_t)iters, sizeof(double));
-  double *per = calloc((size_t)iters * nl, sizeof(double));
-  double *col = calloc((size_t)iters, sizeof(double));
+  uint32_t nl;
+  void *arena;
+  size_t arena_size;
+  double *total;  // [iters] ms per inference
+  double *per;    // [iters][nl] ms per layer
+  double *col;    // [iters] scratch: one layer's times
   nn_engine_t e;
   char msg[256];
-  if (arena == NULL || total == NULL || per == NULL || col == NULL) {
-    fprintf(stderr, "scout-nn: out of memory\n");
-    goto done;
-  }
-  if (nn_engine_init(&e, &L.model, L.plan, &opt, arena, arena_size, msg, sizeof msg) != SCOUT_OK) {
-    fprintf(stderr, "scout-nn: %s: %s\n", path, msg);
-    goto done;
-  }
-  const nn_model_tensor_t *it = &L.model.tensors[L.model.header->input_tensor];
-  int8_t *in = nn_engine_input(&e);
+} bench_ctx_t;
+
+// The same input every run: an LCG over the input's bytes.
+static void bench_fill_input(bench_ctx_t *x) {
+  const nn_model_tensor_t *it = &x->L.model.tensors[x->L.model.header->input_tensor];
+  int8_t *in = nn_engine_input(&x->e);
   uint32_t seed = 12345u;
   uint32_t in_bytes =
-      nn_model_tensor_bytes(it) / (uint32_t)it->dims[3] * (uint32_t)nn_engine_input_channels(&e);
+      nn_model_tensor_bytes(it) / (uint32_t)it->dims[3] * (uint32_t)nn_engine_input_channels(&x->e);
   for (uint32_t i = 0; i < in_bytes; ++i) {
     seed = seed * 1664525u + 1013904223u;
     in[i] = (int8_t)(seed >> 24);
   }
-  int cluster = tiled || threads > 1;
-  if (cluster && nn_cluster_open((uint32_t)threads) != SCOUT_OK) {
-    fprintf(stderr, "scout-nn: cannot open the cluster\n");
-    goto done;
+}
+
+static int bench_load(bench_ctx_t *x) {
+  const cli_t *c = x->cli;
+  if (load(c->model, 0, 0, &x->L) != 0) {
+    return 1;
   }
+  size_t iters = (size_t)c->iters;
+  x->nl = x->L.model.header->num_layers;
+  x->arena_size = nn_engine_arena_size(&x->L.model, x->L.plan);
+  x->arena = alloc_arena(x->arena_size);
+  x->total = calloc(iters, sizeof(double));
+  x->per = calloc(iters * x->nl, sizeof(double));
+  x->col = calloc(iters, sizeof(double));
+  if (x->arena == NULL || x->total == NULL || x->per == NULL || x->col == NULL) {
+    fprintf(stderr, "scout-nn: out of memory\n");
+    return 1;
+  }
+  if (nn_engine_init(&x->e, &x->L.model, x->L.plan, &c->opt, x->arena, x->arena_size, x->msg,
+                     sizeof x->msg) != SCOUT_OK) {
+    fprintf(stderr, "scout-nn: %s: %s\n", c->model, x->msg);
+    return 1;
+  }
+  bench_fill_input(x);
+  return 0;
+}
+
+// Two warm-up inferences, then `iters` timed ones layer by layer.
+static scout_status_t bench_iterate(bench_ctx_t *x) {
   scout_status_t st = SCOUT_OK;
   for (int w = 0; w < 2 && st == SCOUT_OK; ++w) {
-    st = nn_engine_run(&e);
+    st = nn_engine_run(&x->e);
   }
-  for (long k = 0; k < iters && st == SCOUT_OK; ++k) {
+  for (long k = 0; k < x->cli->iters && st == SCOUT_OK; ++k) {
     double t0 = now_ms();
-    for (uint32_t li = 0; li < nl && st == SCOUT_OK; ++li) {
+    for (uint32_t li = 0; li < x->nl && st == SCOUT_OK; ++li) {
       double a = now_ms();
-      st = nn_engine_run_layer(&e, li);
-      per[(size_t)k * nl + li] = now_ms() - a;
+      st = nn_engine_run_layer(&x->e, li);
+      x->per[(size_t)k * x->nl + li] = now_ms() - a;
     }
-    total[k] = now_ms() - t0;
+    x->total[k] = now_ms() - t0;
   }
+  return st;
+}
+
+static int bench_measure(bench_ctx_t *x) {
+  const cli_t *c = x->cli;
+  int cluster = c->opt.path == NN_PATH_TILED || c->threads > 1;
+  if (cluster && nn_cluster_open((uint32_t)c->threads) != SCOUT_OK) {
+    fprintf(stderr, "scout-nn: cannot open the cluster\n");
+    return 1;
+  }
+  scout_status_t st = bench_iterate(x);
   if (cluster) {
     nn_cluster_close();
   }
   if (st != SCOUT_OK) {
     fprintf(stderr, "scout-nn: inference failed: %s\n", scout_status_name(st));
-    goto done;
+    return 1;
   }
-  uint64_t macs = 0;
-  for (uint32_t li = 0; li < nl; ++li) {
-    macs += nn_model_layer_macs(&L.model, &L.model.layers[li]);
-  }
-  qsort(total, (size_t)iters, sizeof(double), cmp_double);
-  double med = total[iters / 2], mn = total[0], mx = total[iters - 1];
+  return 0;
+}
+
+static void bench_print_summary(const bench_ctx_t *x, uint64_t macs) {
+  const cli_t *c = x->cli;
+  const nn_engine_options_t *opt = &c->opt;
+  long iters = c->iters;
+  qsort(x->total, (size_t)iters, sizeof(double), cmp_double);
+  double med = x->total[iters / 2], mn = x->total[0], mx = x->total[iters - 1];
   double gmacs = (double)macs / (med * 1e6);
-  if (json) {
+  const char *kernels = opt->kernels == NN_KERNELS_REF ? "ref" : "auto";
+  const char *path = opt->path == NN_PATH_TILED ? "tiled" : "reference";
+  if (c->json) {
     printf(
         "{\n  \"model\": \"%s\",\n  \"threads\": %ld,\n  \"kernels\": \"%s\",\n  \"path\": "
         "\"%s\",\n  \"gray\": %s,\n  \"fuse\": %s,\n"
         "  \"iters\": %ld,\n  \"macs\": %llu,\n  \"median_ms\": %.4f,\n  \"min_ms\": %.4f,\n"
         "  \"max_ms\": %.4f,\n  \"gmacs\": %.4f,\n  \"layers\": [\n",
-        path, threads, opt.kernels == NN_KERNELS_REF ? "ref" : "auto",
-        opt.path == NN_PATH_TILED ? "tiled" : "reference", opt.gray_input ? "true" : "false",
-        opt.fuse ? "true" : "false", iters, (unsigned long long)macs, med, mn, mx, gmacs);
+        c->model, c->threads, kernels, path, opt->gray_input ? "true" : "false",
+        opt->fuse ? "true" : "false", iters, (unsigned long long)macs, med, mn, mx, gmacs);
   } else {
-    printf("%s: %ld iterations, %ld thread(s), %s kernels, %s path%s%s\n", path, iters, threads,
-           opt.kernels == NN_KERNELS_REF ? "ref" : "auto",
-           opt.path == NN_PATH_TILED ? "tiled" : "reference",
-           opt.gray_input ? ", grayscale input" : "", opt.fuse ? "" : ", no fusion");
+    printf("%s: %ld iterations, %ld thread(s), %s kernels, %s path%s%s\n", c->model, iters,
+           c->threads, kernels, path, opt->gray_input ? ", grayscale input" : "",
+           opt->fuse ? "" : ", no fusion");
     printf("median %.3f ms, min %.3f ms, max %.3f ms, %.1f M MACs, %.2f GMAC/s\n\n", med, mn, mx,
            (double)macs / 1e6, gmacs);
     printf("%-4s %-18s %-16s %10s %11s %8s\n", "#", "op", "output", "ms", "MACs", "GMAC/s");
   }
-  for (uint32_t li = 0; li < nl; ++li) {
-    for (long k = 0; k < iters; ++k) {
-      col[k] = per[(size_t)k * nl + li];
-    }
-    qsort(col, (size_t)iters, sizeof(double), cmp_double);
-    double ms = col[iters / 2];
-    const nn_model_layer_t *l = &L.model.layers[li];
-    const nn_model_tensor_t *o = &L.model.tensors[l->output];
-    uint64_t lm = nn_model_layer_macs(&L.model, l);
-    double lg = ms > 0 ? (double)lm / (ms * 1e6) : 0.0;
-    int fu = nn_engine_layer_fusion(&e, li);
-    // A fused pair's time is all in its first layer (the convolution, ADD included).
-    const char *fname = fu == NN_FUSE_HEAD ? "head" : fu == NN_FUSE_TAIL ? "tail" : "none";
-    if (json) {
-      printf(
-          "    {\"index\": %u, \"op\": \"%s\", \"ms\": %.4f, \"macs\": %llu, \"gmacs\": %.4f, "
-          "\"fused\": \"%s\"}%s\n",
-          li, nn_model_op_name(l->op), ms, (unsigned long long)lm, lg, fname,
-          li + 1 < nl ? "," : "");
-    } else {
-      char b[32];
-      snprintf(b, sizeof b, "%dx%dx%dx%d", o->dims[0], o->dims[1], o->dims[2], o->dims[3]);
-      printf("%-4u %-18s %-16s %10.4f %11llu %8.2f%s\n", li, nn_model_op_name(l->op), b, ms,
-             (unsigned long long)lm, lg,
-             fu == NN_FUSE_HEAD   ? "  fused with the ADD after it"
-             : fu == NN_FUSE_TAIL ? "  fused into the layer before"
-                                  : "");
-    }
+}
+
+// One layer's line: its median time over the iterations.
+static void bench_print_layer(const bench_ctx_t *x, uint32_t li) {
+  long iters = x->cli->iters;
+  for (long k = 0; k < iters; ++k) {
+    x->col[k] = x->per[(size_t)k * x->nl + li];
   }
-  if (json) {
+  qsort(x->col, (size_t)iters, sizeof(double), cmp_double);
+  double ms = x->col[iters / 2];
+  const nn_model_layer_t *l = &x->L.model.layers[li];
+  const nn_model_tensor_t *o = &x->L.model.tensors[l->output];
+  uint64_t lm = nn_model_layer_macs(&x->L.model, l);
+  double lg = ms > 0 ? (double)lm / (ms * 1e6) : 0.0;
+  int fu = nn_engine_layer_fusion(&x->e, li);
+  // A fused pair's time is all in its first layer (the convolution, ADD included).
+  const char *fname = fu == NN_FUSE_HEAD ? "head" : fu == NN_FUSE_TAIL ? "tail" : "none";
+  if (x->cli->json) {
+    printf(
+        "    {\"index\": %u, \"op\": \"%s\", \"ms\": %.4f, \"macs\": %llu, \"gmacs\": %.4f, "
+        "\"fused\": \"%s\"}%s\n",
+        li, nn_model_op_name(l->op), ms, (unsigned long long)lm, lg, fname,
+        li + 1 < x->nl ? "," : "");
+  } else {
+    char b[32];
+    snprintf(b, sizeof b, "%dx%dx%dx%d", o->dims[0], o->dims[1], o->dims[2], o->dims[3]);
+    printf("%-4u %-18s %-16s %10.4f %11llu %8.2f%s\n", li, nn_model_op_name(l->op), b, ms,
+           (unsigned long long)lm, lg,
+           fu == NN_FUSE_HEAD   ? "  fused with the ADD after it"
+           : fu == NN_FUSE_TAIL ? "  fused into the layer before"
+                                : "");
+  }
+}
+
+static int bench_report(const bench_ctx_t *x) {
+  uint64_t macs = 0;
+  for (uint32_t li = 0; li < x->nl; ++li) {
+    macs += nn_model_layer_macs(&x->L.model, &x->L.model.layers[li]);
+  }
+  bench_print_summary(x, macs);
+  for (uint32_t li = 0; li < x->nl; ++li) {
+    bench_print_layer(x, li);
+  }
+  if (x->cli->json) {
     printf("  ]\n}\n");
   }
-  rc = 0;
-done:
-  free(arena);
-  free(total);
-  free(per);
-  free(col);
-  unload(&L);
+  return 0;
+}
+
+static int cmd_bench(int argc, char **argv) {
+  cli_t c = cli_defaults();
+  int rc = cli_parse(&k_bench_cli, argc, argv, &c);
+  if (rc != 0) {
+    return rc;
+  }
+  if (c.model == NULL) {
+    return fail_usage("bench needs a model");
+  }
+  bench_ctx_t x;
+  memset(&x, 0, sizeof x);
+  x.cli = &c;
+  rc = bench_load(&x) || bench_measure(&x) || bench_report(&x);
+  free(x.arena);
+  free(x.total);
+  free(x.per);
+  free(x.col);
+  unload(&x.L);
   return rc;
 }
 
