@@ -29,6 +29,11 @@ if(SCOUT_PLATFORM STREQUAL "host" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|A
 endif()
 scout_add_firmware_library(nn SOURCES ${nn_kernel_sources} ${nn_engine_sources} ${nn_simd_sources}
                            PUBLIC_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include DEPS scout_common)
+# The GAP8 application logic (frame -> engine -> link bytes, commands, heartbeat), portable:
+# the PMSIS application (port/gap8) and the simulator's GAP8 node run it unchanged.
+scout_add_firmware_library(nn_app SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/app/nn_frame.c
+                           ${CMAKE_CURRENT_SOURCE_DIR}/src/app/nn_detector.c DEPS nn scout_common)
+target_include_directories(nn_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/engine)
 # Host-only parts (threads for the cluster emulation, CLI tools) live in port/host.
 if(SCOUT_PLATFORM STREQUAL "host" AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/port/host/CMakeLists.txt)
   add_subdirectory(port/host)

@@ -1,4 +1,4 @@
-foreach(dir kernels engine fast)
+foreach(dir kernels engine fast app)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
     add_subdirectory(${dir})
   endif()
