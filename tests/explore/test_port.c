@@ -122,6 +122,12 @@ void commanderRelaxPriority(void) {
   g_relax++;
 }
 
+// The firmware's CPX task calls the registered handler for every APP packet to the STM32.
+static cpxAppMessageHandlerCallback_t g_cpx_handler;
+void cpxRegisterAppMessageHandler(cpxAppMessageHandlerCallback_t callback) {
+  g_cpx_handler = callback;
+}
+
 int consolePrintf(const char *fmt, ...) {
   va_list ap;
   va_start(ap, fmt);
@@ -304,11 +310,81 @@ static void test_port_frozen_driver(void) {
   UT_EQ(l_mode, EXPLORE_MODE_LAND);
 }
 
+// A GAP8 packet as the CPX stack hands it to the app.
+static void deliver(const link_packet_t *pkt, uint16_t length) {
+  static CPXPacket_t cpx;
+  memset(&cpx, 0, sizeof(cpx));
+  cpx.route.destination = CPX_T_STM32;
+  cpx.route.source = CPX_T_GAP8;
+  cpx.route.lastPacket = true;
+  cpx.route.function = CPX_F_APP;
+  cpx.route.version = 0;
+  cpx.dataLength = length;
+  memcpy(cpx.data, pkt->data, pkt->length);
+  UT_CHECK(g_cpx_handler != NULL);
+  if (g_cpx_handler != NULL) {
+    g_cpx_handler(&cpx);
+  }
+}
+
+static bool detections_script(int i) {
+  static link_packet_t pkt;
+  if (i == 10) {
+    // Heartbeat: GAP8 uptime 100 ms now, so GAP8 = STM32 - (now - 100).
+    link_status_t hb;
+    memset(&hb, 0, sizeof(hb));
+    hb.state = LINK_DETECTOR_RUNNING;
+    hb.uptime_ms = 100u;
+    UT_EQ(link_status_encode(&hb, &pkt), SCOUT_OK);
+    deliver(&pkt, pkt.length);
+  }
+  if (i == 20) {
+    // A tin can 30 px tall straight ahead, captured 5 steps after the heartbeat. On the ground
+    // the floor method is out (camera below 5 cm): the size gives 0.674 m to its near side.
+    link_detections_t det;
+    memset(&det, 0, sizeof(det));
+    det.timestamp_ms = 100u + 5u * 20u;
+    det.count = 1u;
+    det.boxes[0] = (link_box_t){2u, 180u, 150u, 100u, 170u, 130u};
+    UT_EQ(link_detections_encode(&det, &pkt), SCOUT_OK);
+    deliver(&pkt, pkt.length);
+    deliver(&pkt, 99u);  // longer than any link message: dropped in the CPX task
+  }
+  if (i == 21) {
+    UT_EQ(l_lk_packets, 2);
+    UT_EQ(l_lk_hb, 1);
+    UT_EQ(l_lk_det, 1);
+    UT_EQ(l_lk_ignored, 1);
+    UT_EQ(l_lk_boxes, 1);
+    UT_EQ(l_tgt_n, 1);
+    UT_EQ(l_tgt_c[0], 2);
+    UT_NEAR(l_tgt_x[0], 3.25f + 0.03f + 0.674f + 0.033f, 0.01f);
+    UT_NEAR(l_tgt_y[0], 2.75f, 0.01f);
+    UT_EQ(l_tgt_s[0], 1);
+    UT_EQ(l_tgt_t[0], 1000u + 11u * 20u + 100u);  // the heartbeat came at tick 1000 + 11 * 20
+    // A burst larger than the queue between the CPX task and the app (1024 bytes, 27 per
+    // record): the excess is counted.
+    for (int k = 0; k < 40; ++k) {
+      deliver(&pkt, pkt.length);
+    }
+  }
+  if (i == 22) {
+    UT_EQ(l_lk_det, 1 + 37);
+    UT_EQ(l_lk_overflow, 3);
+    UT_EQ(l_tgt_n, 1);
+    UT_EQ(l_tgt_s[0], 38);
+  }
+  return i < 23;
+}
+
+static void test_port_detections(void) {
+  reset_world();
+  run(detections_script);
+}
+
 static const ut_case_t k_cases[] = {
-    UT_CASE(test_port_mission),
-    UT_CASE(test_port_bad_param),
-    UT_CASE(test_port_no_deck),
-    UT_CASE(test_port_frozen_driver),
+    UT_CASE(test_port_mission),       UT_CASE(test_port_bad_param),  UT_CASE(test_port_no_deck),
+    UT_CASE(test_port_frozen_driver), UT_CASE(test_port_detections),
 };
 
 int main(void) {

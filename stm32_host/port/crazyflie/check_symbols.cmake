@@ -2,8 +2,9 @@
 # are the firmware API declared in fw_api/crazyflie_fw_api.h (plus memset / memcpy from the C library).
 # Arguments: -DNM=<nm tool> -DOBJ=<object>
 cmake_minimum_required(VERSION 3.25)
-set(allowed commanderRelaxPriority commanderSetSetpoint consolePrintf logGetFloat logGetUint
-            logGetVarId pmGetBatteryVoltage vTaskDelay xTaskGetTickCount memset memcpy)
+set(allowed commanderRelaxPriority commanderSetSetpoint consolePrintf cpxRegisterAppMessageHandler
+            logGetFloat logGetUint logGetVarId pmGetBatteryVoltage vTaskDelay xTaskGetTickCount
+            memset memcpy)
 execute_process(COMMAND ${NM} -u ${OBJ} OUTPUT_VARIABLE undef RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "nm failed on ${OBJ}")

@@ -3,8 +3,8 @@
 /// the scout app uses, declared with the firmware's own type names and signatures so that CI can
 /// compile the app without the firmware. With the real firmware these declarations come from its
 /// headers (app.h, commander.h, stabilizer_types.h, log.h, param.h, pm.h, FreeRTOS.h, task.h,
-/// debug.h) and this folder is not on the include path. The PARAM / LOG macros here build a plain
-/// table instead of the firmware's linker-section tables, with the same arguments.
+/// debug.h, cpx.h) and this folder is not on the include path. The PARAM / LOG macros here build a
+/// plain table instead of the firmware's linker-section tables, with the same arguments.
 #ifndef SCOUT_CRAZYFLIE_FW_API_H
 #define SCOUT_CRAZYFLIE_FW_API_H
 
@@ -108,6 +108,69 @@ int consolePrintf(const char *pString, ...);
 #define DEBUG_MODULE "NULL"
 #endif
 #define DEBUG_PRINT(fmt, ...) consolePrintf(DEBUG_MODULE ": " fmt, ##__VA_ARGS__)
+
+/* --- cpx.h (modules/interface/cpx/cpx.h: routing, packets, the APP message handler) --- */
+#define CPX_VERSION (0)
+typedef enum { CPX_T_STM32 = 1, CPX_T_ESP32 = 2, CPX_T_WIFI_HOST = 3, CPX_T_GAP8 = 4 } CPXTarget_t;
+
+typedef enum {
+  CPX_F_SYSTEM = 1,
+  CPX_F_CONSOLE = 2,
+  CPX_F_CRTP = 3,
+  CPX_F_WIFI_CTRL = 4,
+  CPX_F_APP = 5,
+  CPX_F_TEST = 0x0E,
+  CPX_F_BOOTLOADER = 0x0F,
+  CPX_F_LAST
+} CPXFunction_t;
+
+/// Unpacked route of a packet (the wire form is the 2-byte CPXRoutingPacked_t).
+typedef struct {
+  CPXTarget_t destination;
+  CPXTarget_t source;
+  bool lastPacket;
+  CPXFunction_t function;
+  uint8_t version;
+} CPXRouting_t;
+
+#define CPX_HEADER_SIZE (2)
+/// The largest MTU of any CPX link (bytes, route header included).
+#define CPX_MAX_PAYLOAD_SIZE 100
+
+typedef struct {
+  CPXRouting_t route;
+  uint16_t dataLength;  ///< bytes used in data
+  uint8_t data[CPX_MAX_PAYLOAD_SIZE];
+} CPXPacket_t;
+
+/// Called from the firmware's CPX task for every packet of function CPX_F_APP to the STM32.
+typedef void (*cpxAppMessageHandlerCallback_t)(const CPXPacket_t *cpxRx);
+/// One handler for the whole firmware; a later call replaces it.
+void cpxRegisterAppMessageHandler(cpxAppMessageHandlerCallback_t callback);
+
+// Layout as the firmware's arm-none-eabi build lays out its cpx.h (GCC's AAPCS default of
+// minimal-size enums, no -fshort-enums flag needed; checked by compiling the 2026.08 header):
+// route 5 bytes, dataLength at 6, data at 8, 108 bytes. On x86-64 (int enums) 20 / 20 / 22 / 124.
+_Static_assert(sizeof(((CPXPacket_t *)0)->data) == CPX_MAX_PAYLOAD_SIZE, "CPXPacket_t.data");
+_Static_assert(__builtin_offsetof(CPXPacket_t, data) ==
+                   __builtin_offsetof(CPXPacket_t, dataLength) + sizeof(uint16_t),
+               "CPXPacket_t.data follows dataLength");
+#if defined(__ARM_EABI__) && defined(__ARM_SIZEOF_MINIMAL_ENUM) && __ARM_SIZEOF_MINIMAL_ENUM == 1
+_Static_assert(sizeof(CPXTarget_t) == 1 && sizeof(CPXFunction_t) == 1, "CPX enums: 1 byte");
+_Static_assert(sizeof(CPXRouting_t) == 5, "CPXRouting_t: 5 bytes");
+_Static_assert(__builtin_offsetof(CPXRouting_t, lastPacket) == 2 &&
+                   __builtin_offsetof(CPXRouting_t, function) == 3 &&
+                   __builtin_offsetof(CPXRouting_t, version) == 4,
+               "CPXRouting_t fields");
+_Static_assert(__builtin_offsetof(CPXPacket_t, dataLength) == 6, "CPXPacket_t.dataLength at 6");
+_Static_assert(__builtin_offsetof(CPXPacket_t, data) == 8, "CPXPacket_t.data at 8");
+_Static_assert(sizeof(CPXPacket_t) == 108, "CPXPacket_t: 108 bytes");
+#elif defined(__x86_64__)
+_Static_assert(sizeof(CPXRouting_t) == 20, "CPXRouting_t: 20 bytes");
+_Static_assert(__builtin_offsetof(CPXPacket_t, dataLength) == 20, "CPXPacket_t.dataLength at 20");
+_Static_assert(__builtin_offsetof(CPXPacket_t, data) == 22, "CPXPacket_t.data at 22");
+_Static_assert(sizeof(CPXPacket_t) == 124, "CPXPacket_t: 124 bytes");
+#endif
 
 /* --- log.h --- */
 typedef uint16_t logVarId_t;

@@ -1,7 +1,8 @@
 // Crazyflie app layer of the scout exploration firmware: reads the Multi-ranger and the state
 // estimate through the log API, runs one explore_step() per period and sends its setpoint to
 // the commander. cfclient drives it with the "scout" parameter group and watches it with the
-// "scout" log group.
+// "scout" log group. Detections of the AI-deck's GAP8 arrive over CPX (function APP) and are
+// mapped to floor positions (target_map), logged in the "scoutTgt" and "scoutLink" groups.
 #include <stdint.h>
 #include <string.h>
 
@@ -11,6 +12,7 @@
 #include "FreeRTOS.h"
 #include "app.h"
 #include "commander.h"
+#include "cpx.h"
 #include "debug.h"
 #include "log.h"
 #include "param.h"
@@ -19,6 +21,9 @@
 #include "task.h"
 
 #include "explore/explore.h"
+#include "explore/target_link.h"
+#include "explore/target_map.h"
+#include "scout/ring.h"
 
 // A range value that does not change for this long is a frozen driver, not a still drone: the
 // VL53L1x noise (a few mm) changes real readings; 30 identical ones in a row do not happen.
@@ -52,6 +57,30 @@ static float l_z = 0.0f;
 
 static explore_t g_ex;
 static explore_config_t g_cfg;
+
+/* --- detections from the GAP8 (CPX task -> app task) --- */
+// One record per CPX packet: data length, function, source, destination, version | last << 7,
+// arrival time (u32, little-endian), data. The CPX task only writes the ring and the app task
+// only reads it (ring.h: single producer, single consumer, no lock).
+#define RX_RECORD_HEAD 9u
+#define RX_RING_BYTES 1024u  // about 9 full packets; the GAP8 sends a few per second
+static uint8_t g_rx_buf[RX_RING_BYTES];
+static ring_t g_rx;
+static volatile uint32_t g_rx_overflow;  // written by the CPX task only
+static volatile uint32_t g_rx_oversize;  // written by the CPX task only
+static target_map_t g_map;
+static target_link_t g_link;
+
+/* --- logs (scoutTgt.*, scoutLink.*) --- */
+static uint8_t l_tgt_n = 0;
+static uint8_t l_tgt_c[TARGET_MAP_MAX_TARGETS];
+static float l_tgt_x[TARGET_MAP_MAX_TARGETS];
+static float l_tgt_y[TARGET_MAP_MAX_TARGETS];
+static uint16_t l_tgt_s[TARGET_MAP_MAX_TARGETS];
+static uint32_t l_tgt_t[TARGET_MAP_MAX_TARGETS];
+static uint32_t l_lk_packets, l_lk_det, l_lk_hb, l_lk_decerr, l_lk_ignored, l_lk_overflow;
+static uint32_t l_lk_boxes, l_lk_created, l_lk_merged, l_lk_rejected, l_lk_full;
+static int32_t l_lk_offset;
 
 typedef struct ranger {
   logVarId_t id;
@@ -99,6 +128,76 @@ static void read_ranger(ranger_t *r, uint32_t t, explore_tof_reading_t *out) {
   out->age_ms = (mm != EXPLORE_RANGE_NO_READING && same > FROZEN_MS) ? same : 0u;
 }
 
+// CPX task: copy the packet out as fast as possible; the app task does the work.
+static void cpx_rx(const CPXPacket_t *cpxRx) {
+  static uint8_t rec[RX_RECORD_HEAD + LINK_MAX_DATA];  // CPX task only (its stack is small)
+  if (cpxRx->dataLength > LINK_MAX_DATA) {
+    g_rx_oversize = g_rx_oversize + 1u;
+    return;
+  }
+  const uint32_t n = cpxRx->dataLength;
+  const uint32_t t = now_ms();
+  rec[0] = (uint8_t)n;
+  rec[1] = (uint8_t)cpxRx->route.function;
+  rec[2] = (uint8_t)cpxRx->route.source;
+  rec[3] = (uint8_t)cpxRx->route.destination;
+  rec[4] = (uint8_t)((cpxRx->route.version & 0x3u) | (cpxRx->route.lastPacket ? 0x80u : 0u));
+  for (uint32_t i = 0; i < 4u; ++i) {
+    rec[5u + i] = (uint8_t)(t >> (8u * i));
+  }
+  memcpy(&rec[RX_RECORD_HEAD], cpxRx->data, n);
+  if (ring_space(&g_rx) < RX_RECORD_HEAD + n) {
+    g_rx_overflow = g_rx_overflow + 1u;
+    return;
+  }
+  // One write: the reader sees the whole record or none of it.
+  (void)ring_write(&g_rx, rec, RX_RECORD_HEAD + n);
+}
+
+// App task: every queued packet to the target map, with its arrival time.
+static void drain_rx(void) {
+  static link_packet_t pkt;  // keeps the app task's stack small
+  uint8_t head[RX_RECORD_HEAD];
+  while (ring_count(&g_rx) >= RX_RECORD_HEAD) {
+    (void)ring_read(&g_rx, head, RX_RECORD_HEAD);
+    pkt.length = head[0];
+    pkt.route.function = head[1];
+    pkt.route.source = head[2];
+    pkt.route.destination = head[3];
+    pkt.route.version = (uint8_t)(head[4] & 0x3u);
+    pkt.route.last_packet = (head[4] & 0x80u) != 0u;
+    const uint32_t t = (uint32_t)head[5] | (uint32_t)head[6] << 8 | (uint32_t)head[7] << 16 |
+                       (uint32_t)head[8] << 24;
+    (void)ring_read(&g_rx, pkt.data, pkt.length);
+    (void)target_link_packet(&g_link, &g_map, &pkt, t);
+  }
+}
+
+static void update_target_logs(void) {
+  const target_map_counters_t *c = &g_map.counters;
+  l_tgt_n = (uint8_t)target_map_count(&g_map);
+  for (uint32_t i = 0; i < l_tgt_n; ++i) {
+    const target_map_target_t *tg = target_map_get(&g_map, i);
+    l_tgt_c[i] = tg->class_id;
+    l_tgt_x[i] = tg->x;
+    l_tgt_y[i] = tg->y;
+    l_tgt_s[i] = (uint16_t)(tg->sightings > 0xFFFFu ? 0xFFFFu : tg->sightings);
+    l_tgt_t[i] = tg->last_seen_ms;
+  }
+  l_lk_packets = g_link.counters.packets;
+  l_lk_det = g_link.counters.detections;
+  l_lk_hb = g_link.counters.statuses;
+  l_lk_decerr = g_link.counters.decode_errors;
+  l_lk_ignored = g_link.counters.ignored + g_rx_oversize;
+  l_lk_overflow = g_rx_overflow;
+  l_lk_boxes = c->boxes;
+  l_lk_created = c->created;
+  l_lk_merged = c->merged;
+  l_lk_rejected = c->bad_box + c->low_score + c->no_pose + c->no_range;
+  l_lk_full = c->map_full;
+  l_lk_offset = (int32_t)g_map.clock.offset_ms;
+}
+
 static void send_setpoint(const explore_output_t *o) {
   setpoint_t sp;
   memset(&sp, 0, sizeof(sp));
@@ -141,6 +240,12 @@ void appMain(void) {
 
   config_from_params(&g_cfg);
   (void)explore_init(&g_ex, &g_cfg);
+  target_map_config_t map_cfg;
+  target_map_config_default(&map_cfg);
+  (void)target_map_init(&g_map, &map_cfg);
+  target_link_init(&g_link);
+  (void)ring_init(&g_rx, g_rx_buf, RX_RING_BYTES);
+  cpxRegisterAppMessageHandler(cpx_rx);
   bool was_on = false;
   DEBUG_PRINT("scout exploration app ready\n");
 
@@ -182,6 +287,8 @@ void appMain(void) {
     in.state.vy = logGetFloat(id_vy);
     in.battery_v = pmGetBatteryVoltage();
     in.time_ms = t;
+    (void)target_map_push_pose(&g_map, t, &in.state, &in.tof[EXPLORE_TOF_FRONT]);
+    drain_rx();
 
     explore_output_t out = explore_step(&g_ex, &in);
     if (out.motors_on) {
@@ -201,6 +308,7 @@ void appMain(void) {
     l_vy = out.vy;
     l_yawrate = out.yaw_rate_dps;
     l_z = out.z_m;
+    update_target_logs();
   }
 }
 
@@ -231,3 +339,43 @@ LOG_ADD(LOG_FLOAT, vy, &l_vy)
 LOG_ADD(LOG_FLOAT, yawrate, &l_yawrate)
 LOG_ADD(LOG_FLOAT, z, &l_z)
 LOG_GROUP_STOP(scout)
+
+#define TARGET_LOG(i)                    \
+  LOG_ADD(LOG_UINT8, c##i, &l_tgt_c[i])  \
+  LOG_ADD(LOG_FLOAT, x##i, &l_tgt_x[i])  \
+  LOG_ADD(LOG_FLOAT, y##i, &l_tgt_y[i])  \
+  LOG_ADD(LOG_UINT16, s##i, &l_tgt_s[i]) \
+  LOG_ADD(LOG_UINT32, t##i, &l_tgt_t[i])
+
+_Static_assert(TARGET_MAP_MAX_TARGETS == 12u, "scoutTgt logs list 12 targets");
+
+LOG_GROUP_START(scoutTgt)
+LOG_ADD(LOG_UINT8, n, &l_tgt_n)
+TARGET_LOG(0)
+TARGET_LOG(1)
+TARGET_LOG(2)
+TARGET_LOG(3)
+TARGET_LOG(4)
+TARGET_LOG(5)
+TARGET_LOG(6)
+TARGET_LOG(7)
+TARGET_LOG(8)
+TARGET_LOG(9)
+TARGET_LOG(10)
+TARGET_LOG(11)
+LOG_GROUP_STOP(scoutTgt)
+
+LOG_GROUP_START(scoutLink)
+LOG_ADD(LOG_UINT32, packets, &l_lk_packets)
+LOG_ADD(LOG_UINT32, det, &l_lk_det)
+LOG_ADD(LOG_UINT32, hb, &l_lk_hb)
+LOG_ADD(LOG_UINT32, decErr, &l_lk_decerr)
+LOG_ADD(LOG_UINT32, ignored, &l_lk_ignored)
+LOG_ADD(LOG_UINT32, overflow, &l_lk_overflow)
+LOG_ADD(LOG_UINT32, boxes, &l_lk_boxes)
+LOG_ADD(LOG_UINT32, created, &l_lk_created)
+LOG_ADD(LOG_UINT32, merged, &l_lk_merged)
+LOG_ADD(LOG_UINT32, rejected, &l_lk_rejected)
+LOG_ADD(LOG_UINT32, full, &l_lk_full)
+LOG_ADD(LOG_INT32, clkOffset, &l_lk_offset)
+LOG_GROUP_STOP(scoutLink)
