@@ -173,6 +173,21 @@ static void drain_rx(void) {
   }
 }
 
+static void targets_init(void) {
+  target_map_config_t map_cfg;
+  target_map_config_default(&map_cfg);
+  (void)target_map_init(&g_map, &map_cfg);
+  target_link_init(&g_link);
+  (void)ring_init(&g_rx, g_rx_buf, RX_RING_BYTES);
+  cpxRegisterAppMessageHandler(cpx_rx);
+}
+
+// Every step: the pose for the capture-time lookup, then the packets that arrived.
+static void targets_step(uint32_t t, const explore_input_t *in) {
+  (void)target_map_push_pose(&g_map, t, &in->state, &in->tof[EXPLORE_TOF_FRONT]);
+  drain_rx();
+}
+
 static void update_target_logs(void) {
   const target_map_counters_t *c = &g_map.counters;
   l_tgt_n = (uint8_t)target_map_count(&g_map);
@@ -240,12 +255,7 @@ void appMain(void) {
 
   config_from_params(&g_cfg);
   (void)explore_init(&g_ex, &g_cfg);
-  target_map_config_t map_cfg;
-  target_map_config_default(&map_cfg);
-  (void)target_map_init(&g_map, &map_cfg);
-  target_link_init(&g_link);
-  (void)ring_init(&g_rx, g_rx_buf, RX_RING_BYTES);
-  cpxRegisterAppMessageHandler(cpx_rx);
+  targets_init();
   bool was_on = false;
   DEBUG_PRINT("scout exploration app ready\n");
 
@@ -287,8 +297,7 @@ void appMain(void) {
     in.state.vy = logGetFloat(id_vy);
     in.battery_v = pmGetBatteryVoltage();
     in.time_ms = t;
-    (void)target_map_push_pose(&g_map, t, &in.state, &in.tof[EXPLORE_TOF_FRONT]);
-    drain_rx();
+    targets_step(t, &in);
 
     explore_output_t out = explore_step(&g_ex, &in);
     if (out.motors_on) {
