@@ -93,6 +93,42 @@ static int use_1x1(const nn_engine_t *e, const nn_model_layer_t *l) {
          l->kernel_w == 1 && l->pad_top == 0 && l->pad_left == 0;
 }
 
+// A 1x1 stride-1 CONV_2D without padding.
+static int pointwise_s1(const nn_model_layer_t *l) {
+  return l->op == NN_OP_CONV_2D && l->kernel_h == 1 && l->kernel_w == 1 && l->pad_top == 0 &&
+         l->pad_left == 0 && l->stride_h == 1 && l->stride_w == 1;
+}
+
+// The ADD `add` reads tensor t as exactly one of its two inputs, and t, the other input and the
+// ADD's output are rank-4 tensors of one size (so that their rows line up).
+static int add_reads_once(const nn_model_t *m, const nn_model_layer_t *add, uint16_t t) {
+  if (add->op != NN_OP_ADD || add->num_inputs != 2) {
+    return 0;
+  }
+  uint16_t a = nn_model_layer_input(m, add, 0), b = nn_model_layer_input(m, add, 1);
+  if ((a == t) == (b == t)) {
+    return 0;
+  }
+  const nn_model_tensor_t *o = &m->tensors[t], *ao = &m->tensors[add->output];
+  return nn_model_tensor_elems(o) == nn_model_tensor_elems(ao) && o->rank == 4 && ao->rank == 4 &&
+         nn_model_tensor_elems(&m->tensors[a == t ? b : a]) == nn_model_tensor_elems(o);
+}
+
+// No layer but `reader` reads tensor t.
+static int read_only_by(const nn_model_t *m, uint32_t reader, uint16_t t) {
+  for (uint32_t lj = 0; lj < m->header->num_layers; ++lj) {
+    if (lj == reader) {
+      continue;
+    }
+    for (uint32_t k = 0; k < m->layers[lj].num_inputs; ++k) {
+      if (nn_model_layer_input(m, &m->layers[lj], k) == t) {
+        return 0;
+      }
+    }
+  }
+  return 1;
+}
+
 // Layer li is a 1x1 stride-1 CONV_2D read only by the ADD at li + 1 (not a model output), so
 // the two can run row chunk by row chunk: the ADD of output rows [a, b) needs only rows [a, b)
 // of the convolution and of its other input, which an earlier layer wrote.
@@ -100,33 +136,10 @@ static int fusable(const nn_model_t *m, uint32_t li) {
   if (li + 1u >= m->header->num_layers) {
     return 0;
   }
-  const nn_model_layer_t *l = &m->layers[li], *add = &m->layers[li + 1u];
-  if (l->op != NN_OP_CONV_2D || l->kernel_h != 1 || l->kernel_w != 1 || l->pad_top != 0 ||
-      l->pad_left != 0 || l->stride_h != 1 || l->stride_w != 1 || add->op != NN_OP_ADD ||
-      add->num_inputs != 2 || l->output == m->header->box_tensor ||
-      l->output == m->header->score_tensor) {
-    return 0;
-  }
-  uint16_t a = nn_model_layer_input(m, add, 0), b = nn_model_layer_input(m, add, 1);
-  if ((a == l->output) == (b == l->output)) {
-    return 0;
-  }
-  const nn_model_tensor_t *o = &m->tensors[l->output], *ao = &m->tensors[add->output];
-  if (nn_model_tensor_elems(o) != nn_model_tensor_elems(ao) || o->rank != 4 || ao->rank != 4 ||
-      nn_model_tensor_elems(&m->tensors[a == l->output ? b : a]) != nn_model_tensor_elems(o)) {
-    return 0;
-  }
-  for (uint32_t lj = 0; lj < m->header->num_layers; ++lj) {
-    if (lj == li + 1u) {
-      continue;
-    }
-    for (uint32_t k = 0; k < m->layers[lj].num_inputs; ++k) {
-      if (nn_model_layer_input(m, &m->layers[lj], k) == l->output) {
-        return 0;
-      }
-    }
-  }
-  return 1;
+  const nn_model_layer_t *l = &m->layers[li];
+  return pointwise_s1(l) && l->output != m->header->box_tensor &&
+         l->output != m->header->score_tensor &&
+         add_reads_once(m, &m->layers[li + 1u], l->output) && read_only_by(m, li + 1u, l->output);
 }
 
 // The one layer that reads the model input, if it is a CONV_2D on [1, H, W, C] with C in
@@ -355,23 +368,174 @@ static scout_status_t prepare_layer(const nn_engine_t *e, uint32_t li) {
   }
 }
 
+// nn_engine_init's state: the engine being built, the arena's parts and where the next one
+// goes, the error message.
+typedef struct init_ctx {
+  nn_engine_t *e;
+  sizes_t s;
+  uint8_t *at;
+  nn_msg_t mm;
+} init_ctx_t;
+
+// Activation regions (L2, L3) and the SSD tables.
+static scout_status_t init_regions(init_ctx_t *c) {
+  nn_engine_t *e = c->e;
+  e->region[NN_REGION_L2] = c->at;
+  c->at += align16(e->plan->l2_peak_bytes);
+  e->region[NN_REGION_L3] = c->at;
+  c->at += align16(e->plan->l3_peak_bytes);
+  e->ssd = (nn_ssd_t *)(void *)c->at;
+  c->at += c->s.ssd;
+  return SCOUT_OK;
+}
+
+// The model's own anchors, else generated from its SSD config into the arena.
+static scout_status_t init_anchors(init_ctx_t *c) {
+  const nn_model_t *model = c->e->model;
+  if (model->ssd->anchors_off != 0) {
+    c->e->anchors = (const nn_ssd_anchor_t *)(const void *)(model->base + model->ssd->anchors_off);
+    return SCOUT_OK;
+  }
+  nn_ssd_anchor_t *gen = (nn_ssd_anchor_t *)(void *)c->at;
+  c->at += c->s.anchors;
+  nn_ssd_anchor_config_t cfg;
+  anchor_config(model, &cfg);
+  int32_t count = 0;
+  scout_status_t st = nn_ssd_anchors_generate(&cfg, gen, (int32_t)model->ssd->num_anchors, &count);
+  if (st != SCOUT_OK || count != (int32_t)model->ssd->num_anchors) {
+    nn_msg_str(&c->mm, "engine: the anchor generator rejects the model's SSD config");
+    return st != SCOUT_OK ? st : SCOUT_ERR_ARG;
+  }
+  c->e->anchors = gen;
+  return SCOUT_OK;
+}
+
+// Kernel / post-processing scratch and the per-layer weight pointers.
+static scout_status_t init_scratch(init_ctx_t *c) {
+  nn_engine_t *e = c->e;
+  e->scratch = c->at;
+  e->scratch_size = c->s.kernel_scratch > c->s.ssd_scratch ? c->s.kernel_scratch : c->s.ssd_scratch;
+  c->at += align16(e->scratch_size);
+  e->layer_weights = (const int8_t **)(void *)c->at;
+  c->at += c->s.weight_ptrs;
+  e->gray_layer = -1;
+  return SCOUT_OK;
+}
+
+// A grayscale input: the one CONV_2D that reads it gets its weights summed over the channels
+// (into `at`).
+static scout_status_t gray_fold(init_ctx_t *c, uint8_t *at) {
+  nn_engine_t *e = c->e;
+  int32_t gl = gray_layer_of(e->model);
+  if (gl < 0) {
+    nn_msg_str(&c->mm,
+               "engine: a grayscale input needs a model whose [1, H, W, C] input feeds one "
+               "CONV_2D only");
+    return SCOUT_ERR_ARG;
+  }
+  if (e->options.path != NN_PATH_REFERENCE) {
+    nn_msg_str(&c->mm, "engine: a grayscale input needs the reference path");
+    return SCOUT_ERR_ARG;
+  }
+  const nn_model_layer_t *l = &e->model->layers[gl];
+  nn_dims_t wd = dims_of(&e->model->tensors[l->weights]);
+  e->gray_weights = (int16_t *)(void *)at;
+  if (nn_conv_gray_fold(&wd, (const int8_t *)nn_model_const_data(e->model, l->weights),
+                        e->gray_weights) != SCOUT_OK) {
+    nn_msg_str(&c->mm, "engine: the first CONV_2D's weights cannot be summed over its channels");
+    return SCOUT_ERR_ARG;
+  }
+  e->gray_layer = gl;
+  return SCOUT_OK;
+}
+
+static scout_status_t init_gray(init_ctx_t *c) {
+  uint8_t *at = c->at;
+  c->at += c->s.gray;
+  return c->e->options.gray_input ? gray_fold(c, at) : SCOUT_OK;
+}
+
+// The kernel table, and the weights re-laid out once for it (the tiled path keeps the
+// originals).
+static scout_status_t init_dispatch(init_ctx_t *c) {
+  nn_engine_t *e = c->e;
+  e->dispatch = nn_dispatch_select(e->options.kernels);
+  if (e->dispatch == NULL) {
+    nn_msg_str(&c->mm, "engine: unknown kernel selection");
+    return SCOUT_ERR_ARG;
+  }
+  size_t packed = nn_dispatch_model_packed_size(e->dispatch, e->model);
+  if (packed > c->s.packed || nn_dispatch_model_pack(e->dispatch, e->model, packed ? c->at : NULL,
+                                                     packed, e->layer_weights) != SCOUT_OK) {
+    nn_msg_str(&c->mm, "engine: the kernel table refuses to re-lay out the weights");
+    return SCOUT_ERR_ARG;
+  }
+  return SCOUT_OK;
+}
+
+// Pairs (1x1 CONV_2D, ADD) that run fused on the reference path.
+static scout_status_t init_fusion(init_ctx_t *c) {
+  nn_engine_t *e = c->e;
+  if (!e->options.fuse || e->options.path != NN_PATH_REFERENCE) {
+    return SCOUT_OK;
+  }
+  for (uint32_t li = 0; li + 1u < e->model->header->num_layers; ++li) {
+    if (e->fusion[li] == NN_FUSE_NONE && fusable(e->model, li) && fused_apart(e, li)) {
+      e->fusion[li] = NN_FUSE_HEAD;
+      e->fusion[li + 1u] = NN_FUSE_TAIL;
+    }
+  }
+  return SCOUT_OK;
+}
+
+static scout_status_t init_ssd(init_ctx_t *c) {
+  nn_ssd_params_t sp;
+  ssd_params(c->e->model, &sp);
+  if (nn_ssd_init(c->e->ssd, &sp) != SCOUT_OK) {
+    nn_msg_str(&c->mm, "engine: SSD post-processing parameters rejected");
+    return SCOUT_ERR_ARG;
+  }
+  return SCOUT_OK;
+}
+
+// Every layer through its kernel's prepare function.
+static scout_status_t init_layers(init_ctx_t *c) {
+  const nn_model_t *model = c->e->model;
+  for (uint32_t li = 0; li < model->header->num_layers; ++li) {
+    scout_status_t st = prepare_layer(c->e, li);
+    if (st != SCOUT_OK) {
+      nn_msg_str(&c->mm, "engine: layer ");
+      nn_msg_int(&c->mm, li);
+      nn_msg_str(&c->mm, " (");
+      nn_msg_str(&c->mm, nn_model_op_name(model->layers[li].op));
+      nn_msg_str(&c->mm, ") rejected by its kernel");
+      return st;
+    }
+  }
+  return SCOUT_OK;
+}
+
+static int init_args_ok(const nn_engine_t *e, const nn_model_t *model, const nn_plan_t *plan,
+                        const void *arena) {
+  return e != NULL && model != NULL && model->header != NULL && plan != NULL && arena != NULL &&
+         ((uintptr_t)arena & 15u) == 0 && plan->num_layers == model->header->num_layers;
+}
+
 scout_status_t nn_engine_init(nn_engine_t *e, const nn_model_t *model, const nn_plan_t *plan,
                               const nn_engine_options_t *options, void *arena, size_t arena_size,
                               char *msg, size_t msg_size) {
-  nn_msg_t mm;
-  nn_msg_init(&mm, msg, msg_size);
-  if (e == NULL || model == NULL || model->header == NULL || plan == NULL || arena == NULL ||
-      ((uintptr_t)arena & 15u) != 0 || plan->num_layers != model->header->num_layers) {
-    nn_msg_str(&mm, "engine: bad argument (NULL, misaligned arena or a plan of another model)");
+  init_ctx_t c;
+  nn_msg_init(&c.mm, msg, msg_size);
+  if (!init_args_ok(e, model, plan, arena)) {
+    nn_msg_str(&c.mm, "engine: bad argument (NULL, misaligned arena or a plan of another model)");
     return SCOUT_ERR_ARG;
   }
-  sizes_t s;
-  arena_sizes(model, plan, &s);
-  if (arena_size < s.total) {
-    nn_msg_str(&mm, "engine: arena of ");
-    nn_msg_int(&mm, (int64_t)arena_size);
-    nn_msg_str(&mm, " bytes, the model needs ");
-    nn_msg_int(&mm, (int64_t)s.total);
+  arena_sizes(model, plan, &c.s);
+  if (arena_size < c.s.total) {
+    nn_msg_str(&c.mm, "engine: arena of ");
+    nn_msg_int(&c.mm, (int64_t)arena_size);
+    nn_msg_str(&c.mm, " bytes, the model needs ");
+    nn_msg_int(&c.mm, (int64_t)c.s.total);
     return SCOUT_ERR_NOSPACE;
   }
   memset(e, 0, sizeof(*e));
@@ -380,92 +544,16 @@ scout_status_t nn_engine_init(nn_engine_t *e, const nn_model_t *model, const nn_
   e->options = options ? *options : nn_engine_options_default();
   e->arena = (uint8_t *)arena;
   e->arena_size = arena_size;
-  uint8_t *at = e->arena;
-  e->region[NN_REGION_L2] = at;
-  at += align16(plan->l2_peak_bytes);
-  e->region[NN_REGION_L3] = at;
-  at += align16(plan->l3_peak_bytes);
-  e->ssd = (nn_ssd_t *)(void *)at;
-  at += s.ssd;
-  if (model->ssd->anchors_off != 0) {
-    e->anchors = (const nn_ssd_anchor_t *)(const void *)(model->base + model->ssd->anchors_off);
-  } else {
-    nn_ssd_anchor_t *gen = (nn_ssd_anchor_t *)(void *)at;
-    at += s.anchors;
-    nn_ssd_anchor_config_t cfg;
-    anchor_config(model, &cfg);
-    int32_t count = 0;
-    scout_status_t st =
-        nn_ssd_anchors_generate(&cfg, gen, (int32_t)model->ssd->num_anchors, &count);
-    if (st != SCOUT_OK || count != (int32_t)model->ssd->num_anchors) {
-      nn_msg_str(&mm, "engine: the anchor generator rejects the model's SSD config");
-      return st != SCOUT_OK ? st : SCOUT_ERR_ARG;
-    }
-    e->anchors = gen;
-  }
-  e->scratch = at;
-  e->scratch_size = s.kernel_scratch > s.ssd_scratch ? s.kernel_scratch : s.ssd_scratch;
-  at += align16(e->scratch_size);
-  e->layer_weights = (const int8_t **)(void *)at;
-  at += s.weight_ptrs;
-  e->gray_layer = -1;
-  if (e->options.gray_input) {
-    int32_t gl = gray_layer_of(model);
-    if (gl < 0) {
-      nn_msg_str(&mm,
-                 "engine: a grayscale input needs a model whose [1, H, W, C] input feeds one "
-                 "CONV_2D only");
-      return SCOUT_ERR_ARG;
-    }
-    if (e->options.path != NN_PATH_REFERENCE) {
-      nn_msg_str(&mm, "engine: a grayscale input needs the reference path");
-      return SCOUT_ERR_ARG;
-    }
-    const nn_model_layer_t *l = &model->layers[gl];
-    nn_dims_t wd = dims_of(&model->tensors[l->weights]);
-    e->gray_weights = (int16_t *)(void *)at;
-    if (nn_conv_gray_fold(&wd, (const int8_t *)nn_model_const_data(model, l->weights),
-                          e->gray_weights) != SCOUT_OK) {
-      nn_msg_str(&mm, "engine: the first CONV_2D's weights cannot be summed over its channels");
-      return SCOUT_ERR_ARG;
-    }
-    e->gray_layer = gl;
-  }
-  at += s.gray;
-  e->dispatch = nn_dispatch_select(e->options.kernels);
-  if (e->dispatch == NULL) {
-    nn_msg_str(&mm, "engine: unknown kernel selection");
-    return SCOUT_ERR_ARG;
-  }
-  // Weights re-laid out once for the selected table (the tiled path keeps the originals).
-  size_t packed = nn_dispatch_model_packed_size(e->dispatch, model);
-  if (packed > s.packed || nn_dispatch_model_pack(e->dispatch, model, packed ? at : NULL, packed,
-                                                  e->layer_weights) != SCOUT_OK) {
-    nn_msg_str(&mm, "engine: the kernel table refuses to re-lay out the weights");
-    return SCOUT_ERR_ARG;
-  }
-  if (e->options.fuse && e->options.path == NN_PATH_REFERENCE) {
-    for (uint32_t li = 0; li + 1u < model->header->num_layers; ++li) {
-      if (e->fusion[li] == NN_FUSE_NONE && fusable(model, li) && fused_apart(e, li)) {
-        e->fusion[li] = NN_FUSE_HEAD;
-        e->fusion[li + 1u] = NN_FUSE_TAIL;
-      }
-    }
-  }
-  nn_ssd_params_t sp;
-  ssd_params(model, &sp);
-  if (nn_ssd_init(e->ssd, &sp) != SCOUT_OK) {
-    nn_msg_str(&mm, "engine: SSD post-processing parameters rejected");
-    return SCOUT_ERR_ARG;
-  }
-  for (uint32_t li = 0; li < model->header->num_layers; ++li) {
-    scout_status_t st = prepare_layer(e, li);
+  c.e = e;
+  c.at = e->arena;
+  // The arena's parts in order, then the checks that need them.
+  static scout_status_t (*const stages[])(init_ctx_t *) = {
+      init_regions,  init_anchors, init_scratch, init_gray,
+      init_dispatch, init_fusion,  init_ssd,     init_layers,
+  };
+  for (size_t k = 0; k < sizeof(stages) / sizeof(stages[0]); ++k) {
+    scout_status_t st = stages[k](&c);
     if (st != SCOUT_OK) {
-      nn_msg_str(&mm, "engine: layer ");
-      nn_msg_int(&mm, li);
-      nn_msg_str(&mm, " (");
-      nn_msg_str(&mm, nn_model_op_name(model->layers[li].op));
-      nn_msg_str(&mm, ") rejected by its kernel");
       return st;
     }
   }
@@ -500,32 +588,116 @@ void nn_engine_set_callback(nn_engine_t *e, nn_engine_layer_cb_t cb, void *user)
 }
 
 // ---------------------------------------------------------------------------------------------
+// Shared by the reference and the tiled paths: a convolution's kernel arguments, the core
+// shares, the element-wise ops.
+
+// The kernel arguments of a convolution: a whole layer (conv_args_layer, reference path) or
+// one L1 tile of it (conv_args_tile, tiled path).
+typedef struct conv_args {
+  nn_conv_params_t p;
+  nn_per_channel_quant_t q;
+  nn_dims_t id, wd, od;
+  const int8_t *in;
+  const int32_t *bias;
+  int8_t *out;
+} conv_args_t;
+
+static void conv_args_layer(const nn_engine_t *e, uint32_t li, conv_args_t *a) {
+  const nn_model_t *m = e->model;
+  const nn_model_layer_t *l = &m->layers[li];
+  conv_params(m, l, &a->p);
+  const int32_t *rq = nn_model_layer_requant(m, l);
+  a->q.multiplier = rq;
+  a->q.shift = rq + l->requant_count;
+  a->id = dims_of(tensor_in(m, l, 0));
+  a->wd = dims_of(&m->tensors[l->weights]);
+  a->od = dims_of(&m->tensors[l->output]);
+  a->in = nn_engine_tensor(e, nn_model_layer_input(m, l, 0));
+  a->bias = (const int32_t *)nn_model_const_data(m, l->bias);
+  a->out = nn_engine_tensor(e, l->output);
+}
+
+// Layer l's kernel in table t (depthwise, 1x1 or the generic CONV_2D) on weights w.
+static scout_status_t conv_call(const nn_dispatch_t *t, const nn_engine_t *e,
+                                const nn_model_layer_t *l, const conv_args_t *a, const int8_t *w,
+                                const nn_range_t *r, const nn_scratch_t *s) {
+  if (l->op == NN_OP_DEPTHWISE_CONV_2D) {
+    return t->depthwise(&a->p, &a->q, &a->id, a->in, &a->wd, w, a->bias, &a->od, a->out, r, s);
+  }
+  if (use_1x1(e, l)) {
+    return t->conv1x1(&a->p, &a->q, &a->id, a->in, &a->wd, w, a->bias, &a->od, a->out, r, s);
+  }
+  return t->conv2d(&a->p, &a->q, &a->id, a->in, &a->wd, w, a->bias, &a->od, a->out, r, s);
+}
+
+static void split_range(int32_t n, uint32_t core, uint32_t cores, int32_t *a, int32_t *b) {
+  *a = (int32_t)(((int64_t)n * core) / cores);
+  *b = (int32_t)(((int64_t)n * (core + 1u)) / cores);
+}
+
+// This core's share of a convolution output of rows x ch: a band of rows, or of channels where
+// there are fewer rows than cores; 0 where the share is empty.
+static int conv_share(int32_t rows, int32_t ch, uint32_t core, uint32_t cores, nn_range_t *r) {
+  r->row_begin = 0;
+  r->row_end = rows;
+  r->ch_begin = 0;
+  r->ch_end = ch;
+  if (rows >= (int32_t)cores) {
+    split_range(rows, core, cores, &r->row_begin, &r->row_end);
+  } else {
+    split_range(ch, core, cores, &r->ch_begin, &r->ch_end);
+  }
+  return r->row_begin != r->row_end && r->ch_begin != r->ch_end;
+}
+
+// One core's part of the engine scratch (tiles and slices are shared by the cores).
+static nn_scratch_t core_scratch(const nn_engine_t *e, uint32_t core) {
+  size_t per_core = e->scratch_size / NN_CLUSTER_MAX_CORES;
+  nn_scratch_t s = {per_core ? e->scratch + per_core * core : NULL, per_core};
+  return s;
+}
+
+// Elements [a, b) of an element-wise layer (ADD, LOGISTIC, else QUANTIZE) from in (and in2,
+// ADD) to out; lut is the LOGISTIC table.
+static scout_status_t run_elementwise(const nn_engine_t *e, const nn_model_layer_t *l,
+                                      const int8_t *in, const int8_t *in2, const int8_t *lut,
+                                      int8_t *out, int32_t a, int32_t b) {
+  if (a == b) {
+    return SCOUT_OK;
+  }
+  if (l->op == NN_OP_ADD) {
+    nn_add_params_t p;
+    add_params(e->model, l, &p);
+    return e->dispatch->add(&p, in + a, in2 + a, out + a, b - a);
+  }
+  if (l->op == NN_OP_LOGISTIC) {
+    return nn_logistic_s8(lut, in + a, out + a, b - a);
+  }
+  nn_requant_params_t p;
+  requant_params(e->model, l, &p);
+  return nn_quantize_s8_s8(&p, in + a, out + a, b - a);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Reference path: whole tensors, one core.
 
-// A convolution layer (or the output range of it) through the engine's kernel table, with the
-// weights it re-laid out at init where it did. NN_KERNELS_REF runs 1x1 layers on the generic
-// CONV_2D kernel too: the specification path.
-static scout_status_t dispatch_conv(const nn_engine_t *e, uint32_t li, const nn_conv_params_t *p,
-                                    const nn_per_channel_quant_t *q, const nn_dims_t *id,
-                                    const int8_t *in, const nn_dims_t *wd, const int32_t *bias,
-                                    const nn_dims_t *od, int8_t *out, const nn_range_t *r,
-                                    const nn_scratch_t *s) {
+// A convolution layer (or the output range r of it) through the engine's kernel table, with
+// the weights it re-laid out at init where it did. NN_KERNELS_REF runs 1x1 layers on the
+// generic CONV_2D kernel too: the specification path.
+static scout_status_t dispatch_conv(const nn_engine_t *e, uint32_t li, const conv_args_t *a,
+                                    const nn_range_t *r, const nn_scratch_t *s) {
   const nn_model_layer_t *l = &e->model->layers[li];
   if ((int32_t)li == e->gray_layer) {
-    const nn_dims_t gid = {id->n, id->h, id->w, 1}, gwd = {wd->n, wd->h, wd->w, 1};
-    return e->dispatch->conv_gray(p, q, &gid, in, &gwd, e->gray_weights, bias, od, out, r);
+    const nn_dims_t gid = {a->id.n, a->id.h, a->id.w, 1};
+    const nn_dims_t gwd = {a->wd.n, a->wd.h, a->wd.w, 1};
+    return e->dispatch->conv_gray(&a->p, &a->q, &gid, a->in, &gwd, e->gray_weights, a->bias, &a->od,
+                                  a->out, r);
   }
   const int8_t *w = e->layer_weights[li];
   if (w == NULL) {
     w = (const int8_t *)nn_model_const_data(e->model, l->weights);
   }
-  if (l->op == NN_OP_DEPTHWISE_CONV_2D) {
-    return e->dispatch->depthwise(p, q, id, in, wd, w, bias, od, out, r, s);
-  }
-  if (use_1x1(e, l)) {
-    return e->dispatch->conv1x1(p, q, id, in, wd, w, bias, od, out, r, s);
-  }
-  return e->dispatch->conv2d(p, q, id, in, wd, w, bias, od, out, r, s);
+  return conv_call(e->dispatch, e, l, a, w, r, s);
 }
 
 // Output rows [r0, r1) of the fused pair li (1x1 CONV_2D) and li + 1 (ADD), a chunk of rows
@@ -533,29 +705,21 @@ static scout_status_t dispatch_conv(const nn_engine_t *e, uint32_t li, const nn_
 static scout_status_t run_fused_rows(const nn_engine_t *e, uint32_t li, int32_t r0, int32_t r1,
                                      const nn_scratch_t *s) {
   const nn_model_t *m = e->model;
-  const nn_model_layer_t *l = &m->layers[li], *add = &m->layers[li + 1u];
-  nn_dims_t od = dims_of(&m->tensors[l->output]);
-  nn_dims_t id = dims_of(tensor_in(m, l, 0));
-  const int8_t *in = nn_engine_tensor(e, nn_model_layer_input(m, l, 0));
-  int8_t *conv_out = nn_engine_tensor(e, l->output);
-  nn_conv_params_t p;
-  conv_params(m, l, &p);
-  const int32_t *rq = nn_model_layer_requant(m, l);
-  nn_per_channel_quant_t q = {rq, rq + l->requant_count};
-  nn_dims_t wd = dims_of(&m->tensors[l->weights]);
-  const int32_t *bias = (const int32_t *)nn_model_const_data(m, l->bias);
+  const nn_model_layer_t *add = &m->layers[li + 1u];
+  conv_args_t c;
+  conv_args_layer(e, li, &c);
   nn_add_params_t ap;
   add_params(m, add, &ap);
   const int8_t *a = nn_engine_tensor(e, nn_model_layer_input(m, add, 0));
   const int8_t *b = nn_engine_tensor(e, nn_model_layer_input(m, add, 1));
   int8_t *out = nn_engine_tensor(e, add->output);
-  int32_t row = od.w * od.c;
+  int32_t row = c.od.w * c.od.c;
   // About 16 KB of convolution output per chunk: it stays in L1/L2 until the ADD reads it.
   int32_t chunk = row > 0 && row < 16384 ? 16384 / row : 1;
   for (int32_t r = r0; r < r1; r += chunk) {
     int32_t re = r + chunk < r1 ? r + chunk : r1;
-    nn_range_t cr = {r, re, 0, od.c};
-    scout_status_t st = dispatch_conv(e, li, &p, &q, &id, in, &wd, bias, &od, conv_out, &cr, s);
+    nn_range_t cr = {r, re, 0, c.od.c};
+    scout_status_t st = dispatch_conv(e, li, &c, &cr, s);
     if (st != SCOUT_OK) {
       return st;
     }
@@ -584,14 +748,10 @@ static scout_status_t run_reference(nn_engine_t *e, uint32_t li) {
   switch (l->op) {
     case NN_OP_CONV_2D:
     case NN_OP_DEPTHWISE_CONV_2D: {
-      nn_conv_params_t p;
-      conv_params(m, l, &p);
-      const int32_t *rq = nn_model_layer_requant(m, l);
-      nn_per_channel_quant_t q = {rq, rq + l->requant_count};
-      nn_dims_t wd = dims_of(&m->tensors[l->weights]);
-      const int32_t *b = (const int32_t *)nn_model_const_data(m, l->bias);
-      nn_range_t all = nn_range_all(&od);
-      return dispatch_conv(e, li, &p, &q, &id, in, &wd, b, &od, out, &all, &scratch);
+      conv_args_t a;
+      conv_args_layer(e, li, &a);
+      nn_range_t all = nn_range_all(&a.od);
+      return dispatch_conv(e, li, &a, &all, &scratch);
     }
     case NN_OP_ADD: {
       nn_add_params_t p;
@@ -637,76 +797,65 @@ typedef struct par_job {
   scout_status_t status[NN_CLUSTER_MAX_CORES];
 } par_job_t;
 
-static void split_range(int32_t n, uint32_t core, uint32_t cores, int32_t *a, int32_t *b) {
-  *a = (int32_t)(((int64_t)n * core) / cores);
-  *b = (int32_t)(((int64_t)n * (core + 1u)) / cores);
+static scout_status_t par_fused(nn_engine_t *e, uint32_t li, uint32_t core, uint32_t cores) {
+  int32_t a, b;
+  split_range(e->model->tensors[e->model->layers[li].output].dims[1], core, cores, &a, &b);
+  nn_scratch_t s = core_scratch(e, core);
+  return a == b ? SCOUT_OK : run_fused_rows(e, li, a, b, &s);
+}
+
+static scout_status_t par_conv(nn_engine_t *e, uint32_t li, uint32_t core, uint32_t cores) {
+  conv_args_t a;
+  conv_args_layer(e, li, &a);
+  nn_range_t r;
+  if (!conv_share(a.od.h, a.od.c, core, cores, &r)) {
+    return SCOUT_OK;
+  }
+  nn_scratch_t s = core_scratch(e, core);
+  return dispatch_conv(e, li, &a, &r, &s);
+}
+
+static scout_status_t par_pad(nn_engine_t *e, uint32_t li, uint32_t core, uint32_t cores) {
+  const nn_model_t *m = e->model;
+  const nn_model_layer_t *l = &m->layers[li];
+  nn_dims_t id = dims_of(tensor_in(m, l, 0)), od = dims_of(&m->tensors[l->output]);
+  nn_pad_params_t p;
+  pad_params(m, l, &p);
+  int32_t a, b;
+  split_range(od.h, core, cores, &a, &b);
+  nn_range_t r = {a, b, 0, od.c};
+  return a == b ? SCOUT_OK
+                : nn_pad_s8_range(&p, &id, nn_engine_tensor(e, nn_model_layer_input(m, l, 0)), &od,
+                                  nn_engine_tensor(e, l->output), &r);
+}
+
+static scout_status_t par_elementwise(nn_engine_t *e, uint32_t li, uint32_t core, uint32_t cores) {
+  const nn_model_t *m = e->model;
+  const nn_model_layer_t *l = &m->layers[li];
+  int32_t a, b;
+  split_range((int32_t)nn_model_tensor_elems(&m->tensors[l->output]), core, cores, &a, &b);
+  const int8_t *in2 =
+      l->op == NN_OP_ADD ? nn_engine_tensor(e, nn_model_layer_input(m, l, 1)) : NULL;
+  const int8_t *lut =
+      l->op == NN_OP_LOGISTIC ? (const int8_t *)(const void *)(m->base + l->param0) : NULL;
+  return run_elementwise(e, l, nn_engine_tensor(e, nn_model_layer_input(m, l, 0)), in2, lut,
+                         nn_engine_tensor(e, l->output), a, b);
 }
 
 static scout_status_t par_slice(nn_engine_t *e, uint32_t li, uint32_t core, uint32_t cores) {
-  const nn_model_t *m = e->model;
-  const nn_model_layer_t *l = &m->layers[li];
-  const nn_model_tensor_t *out_t = &m->tensors[l->output];
-  nn_dims_t od = dims_of(out_t);
-  int8_t *out = nn_engine_tensor(e, l->output);
-  const int8_t *in = nn_engine_tensor(e, nn_model_layer_input(m, l, 0));
-  nn_dims_t id = dims_of(tensor_in(m, l, 0));
-  int32_t a, b;
   if (e->fusion[li] == NN_FUSE_HEAD) {
-    split_range(od.h, core, cores, &a, &b);
-    size_t per_core = e->scratch_size / NN_CLUSTER_MAX_CORES;
-    nn_scratch_t s = {per_core ? e->scratch + per_core * core : NULL, per_core};
-    return a == b ? SCOUT_OK : run_fused_rows(e, li, a, b, &s);
+    return par_fused(e, li, core, cores);
   }
-  switch (l->op) {
+  switch (e->model->layers[li].op) {
     case NN_OP_CONV_2D:
-    case NN_OP_DEPTHWISE_CONV_2D: {
-      nn_conv_params_t p;
-      conv_params(m, l, &p);
-      const int32_t *rq = nn_model_layer_requant(m, l);
-      nn_per_channel_quant_t q = {rq, rq + l->requant_count};
-      nn_dims_t wd = dims_of(&m->tensors[l->weights]);
-      const int32_t *bias = (const int32_t *)nn_model_const_data(m, l->bias);
-      nn_range_t r = {0, od.h, 0, od.c};
-      if (od.h >= (int32_t)cores) {
-        split_range(od.h, core, cores, &r.row_begin, &r.row_end);
-      } else {
-        split_range(od.c, core, cores, &r.ch_begin, &r.ch_end);
-      }
-      if (r.row_begin == r.row_end || r.ch_begin == r.ch_end) {
-        return SCOUT_OK;
-      }
-      size_t per_core = e->scratch_size / NN_CLUSTER_MAX_CORES;
-      nn_scratch_t s = {per_core ? e->scratch + per_core * core : NULL, per_core};
-      return dispatch_conv(e, li, &p, &q, &id, in, &wd, bias, &od, out, &r, &s);
-    }
-    case NN_OP_PAD: {
-      nn_pad_params_t p;
-      pad_params(m, l, &p);
-      split_range(od.h, core, cores, &a, &b);
-      nn_range_t r = {a, b, 0, od.c};
-      return a == b ? SCOUT_OK : nn_pad_s8_range(&p, &id, in, &od, out, &r);
-    }
+    case NN_OP_DEPTHWISE_CONV_2D:
+      return par_conv(e, li, core, cores);
+    case NN_OP_PAD:
+      return par_pad(e, li, core, cores);
     case NN_OP_ADD:
     case NN_OP_LOGISTIC:
-    case NN_OP_QUANTIZE: {
-      split_range((int32_t)nn_model_tensor_elems(out_t), core, cores, &a, &b);
-      if (a == b) {
-        return SCOUT_OK;
-      }
-      if (l->op == NN_OP_ADD) {
-        nn_add_params_t p;
-        add_params(m, l, &p);
-        return e->dispatch->add(&p, in + a, nn_engine_tensor(e, nn_model_layer_input(m, l, 1)) + a,
-                                out + a, b - a);
-      }
-      if (l->op == NN_OP_LOGISTIC) {
-        return nn_logistic_s8((const int8_t *)(const void *)(m->base + l->param0), in + a, out + a,
-                              b - a);
-      }
-      nn_requant_params_t p;
-      requant_params(m, l, &p);
-      return nn_quantize_s8_s8(&p, in + a, out + a, b - a);
-    }
+    case NN_OP_QUANTIZE:
+      return par_elementwise(e, li, core, cores);
     default:
       return core == 0 ? run_reference(e, li) : SCOUT_OK;
   }
@@ -898,98 +1047,101 @@ static void store_output(job_t *j, uint32_t t, uint32_t b) {
   }
 }
 
+// The layer's arguments restricted to tile tl, from and to L1 buffer b: its input band, its
+// channel chunk, the chunk's weights, bias and requantization in L1.
+static void conv_args_tile(const job_t *j, const tile_t *tl, uint32_t b, conv_args_t *a) {
+  const nn_engine_t *e = j->e;
+  const nn_model_layer_t *l = &e->model->layers[j->li];
+  const int depthwise = l->op == NN_OP_DEPTHWISE_CONV_2D;
+  const int32_t nch = tl->c1 - tl->c0, nrows = tl->r1 - tl->r0;
+  conv_args_layer(e, j->li, a);
+  a->p.pad_top = l->pad_top + tl->i0 - tl->r0 * l->stride_h;
+  const int32_t in_c = a->id.c;
+  a->id.n = 1;
+  a->id.h = tl->i1 - tl->i0;
+  a->id.c = depthwise ? nch : in_c;
+  a->wd.n = depthwise ? 1 : nch;
+  a->wd.h = l->kernel_h;
+  a->wd.w = l->kernel_w;
+  a->wd.c = depthwise ? nch : in_c;
+  a->od.n = 1;
+  a->od.h = nrows;
+  a->od.c = nch;
+  uint32_t cap = e->plan->layers[j->li].tile_ch;
+  const int32_t *q = (const int32_t *)(const void *)(j->l1 + j->lay.quant);
+  a->q.multiplier = q;
+  a->q.shift = q + cap;
+  a->bias = l->bias != NN_NO_TENSOR ? (const int32_t *)(const void *)(j->l1 + j->lay.bias) : NULL;
+  a->in = (const int8_t *)(j->l1 + j->lay.in[b]);
+  a->out = (int8_t *)(j->l1 + j->lay.out[b]);
+}
+
+static scout_status_t tile_conv(const job_t *j, const tile_t *tl, uint32_t b, uint32_t core,
+                                uint32_t cores) {
+  conv_args_t a;
+  conv_args_tile(j, tl, b, &a);
+  nn_range_t r;
+  if (!conv_share(a.od.h, a.od.c, core, cores, &r)) {
+    return SCOUT_OK;
+  }
+  nn_scratch_t s = core_scratch(j->e, core);
+  // The reference table: the tile's weights are the model's own layout (see nn_engine.h).
+  return conv_call(nn_dispatch_ref(), j->e, &j->e->model->layers[j->li], &a,
+                   (const int8_t *)(j->l1 + j->lay.weights), &r, &s);
+}
+
+static scout_status_t tile_pad(const job_t *j, const tile_t *tl, uint32_t b, uint32_t core,
+                               uint32_t cores) {
+  const nn_model_t *m = j->e->model;
+  const nn_model_layer_t *l = &m->layers[j->li];
+  const nn_model_tensor_t *in_t = tensor_in(m, l, 0), *out_t = &m->tensors[l->output];
+  const int8_t *in = (const int8_t *)(j->l1 + j->lay.in[b]);
+  int8_t *out = (int8_t *)(j->l1 + j->lay.out[b]);
+  int32_t nrows = tl->r1 - tl->r0, nch = tl->c1 - tl->c0;
+  int32_t a, bb;
+  split_range(nrows, core, cores, &a, &bb);
+  if (a == bb) {
+    return SCOUT_OK;
+  }
+  uint32_t wc = (uint32_t)out_t->dims[2] * (uint32_t)nch;
+  if (tl->i1 <= tl->i0) {
+    // A tile of padding rows only.
+    memset(out + (size_t)a * wc, (int)(uint8_t)out_t->zero_point, (size_t)(bb - a) * wc);
+    return SCOUT_OK;
+  }
+  nn_pad_params_t p;
+  pad_params(m, l, &p);
+  p.before[1] = tl->i0 + l->pad_top - tl->r0;
+  p.after[1] = tl->r1 - (tl->i1 + l->pad_top);
+  nn_dims_t id = {1, tl->i1 - tl->i0, in_t->dims[2], nch};
+  nn_dims_t od = {1, nrows, out_t->dims[2], nch};
+  nn_range_t r = {a, bb, 0, nch};
+  return nn_pad_s8_range(&p, &id, in, &od, out, &r);
+}
+
+static scout_status_t tile_elementwise(const job_t *j, const tile_t *tl, uint32_t b, uint32_t core,
+                                       uint32_t cores) {
+  int32_t a, bb;
+  split_range(tl->e1 - tl->e0, core, cores, &a, &bb);
+  return run_elementwise(j->e, &j->e->model->layers[j->li], (const int8_t *)(j->l1 + j->lay.in[b]),
+                         (const int8_t *)(j->l1 + j->lay.in2[b]),
+                         (const int8_t *)(j->l1 + j->lay.lut), (int8_t *)(j->l1 + j->lay.out[b]), a,
+                         bb);
+}
+
 // This core's share of tile t, from and to L1 buffer b.
 static scout_status_t compute_tile(job_t *j, uint32_t t, uint32_t b, uint32_t core,
                                    uint32_t cores) {
-  nn_engine_t *e = j->e;
-  const nn_model_t *m = e->model;
-  const nn_model_layer_t *l = &m->layers[j->li];
-  const nn_model_tensor_t *in_t = tensor_in(m, l, 0);
-  const nn_model_tensor_t *out_t = &m->tensors[l->output];
-  int8_t *in = (int8_t *)(j->l1 + j->lay.in[b]);
-  int8_t *out = (int8_t *)(j->l1 + j->lay.out[b]);
   tile_t tl;
   tile_of(j, t, &tl);
-  switch (l->op) {
+  switch (j->e->model->layers[j->li].op) {
     case NN_OP_CONV_2D:
-    case NN_OP_DEPTHWISE_CONV_2D: {
-      int depthwise = l->op == NN_OP_DEPTHWISE_CONV_2D;
-      int32_t nch = tl.c1 - tl.c0, nrows = tl.r1 - tl.r0;
-      nn_conv_params_t p;
-      conv_params(m, l, &p);
-      p.pad_top = l->pad_top + tl.i0 - tl.r0 * l->stride_h;
-      nn_dims_t id = {1, tl.i1 - tl.i0, in_t->dims[2], depthwise ? nch : in_t->dims[3]};
-      nn_dims_t wd = {depthwise ? 1 : nch, l->kernel_h, l->kernel_w,
-                      depthwise ? nch : in_t->dims[3]};
-      nn_dims_t od = {1, nrows, out_t->dims[2], nch};
-      uint32_t cap = e->plan->layers[j->li].tile_ch;
-      const int32_t *q = (const int32_t *)(const void *)(j->l1 + j->lay.quant);
-      nn_per_channel_quant_t pq = {q, q + cap};
-      const int32_t *bias =
-          l->bias != NN_NO_TENSOR ? (const int32_t *)(const void *)(j->l1 + j->lay.bias) : NULL;
-      const int8_t *w = (const int8_t *)(j->l1 + j->lay.weights);
-      nn_range_t r = {0, nrows, 0, nch};
-      if (nrows >= (int32_t)cores) {
-        split_range(nrows, core, cores, &r.row_begin, &r.row_end);
-      } else {
-        split_range(nch, core, cores, &r.ch_begin, &r.ch_end);
-      }
-      if (r.row_begin == r.row_end || r.ch_begin == r.ch_end) {
-        return SCOUT_OK;
-      }
-      size_t per_core = e->scratch_size / NN_CLUSTER_MAX_CORES;
-      nn_scratch_t s = {per_core ? e->scratch + per_core * core : NULL, per_core};
-      // The reference table: the tile's weights are the model's own layout (see nn_engine.h).
-      const nn_dispatch_t *rt = nn_dispatch_ref();
-      if (depthwise) {
-        return rt->depthwise(&p, &pq, &id, in, &wd, w, bias, &od, out, &r, &s);
-      }
-      if (use_1x1(e, l)) {
-        return rt->conv1x1(&p, &pq, &id, in, &wd, w, bias, &od, out, &r, &s);
-      }
-      return rt->conv2d(&p, &pq, &id, in, &wd, w, bias, &od, out, &r, &s);
-    }
-    case NN_OP_PAD: {
-      int32_t nrows = tl.r1 - tl.r0, nch = tl.c1 - tl.c0;
-      int32_t a, bb;
-      split_range(nrows, core, cores, &a, &bb);
-      if (a == bb) {
-        return SCOUT_OK;
-      }
-      uint32_t wc = (uint32_t)out_t->dims[2] * (uint32_t)nch;
-      if (tl.i1 <= tl.i0) {
-        // A tile of padding rows only.
-        memset(out + (size_t)a * wc, (int)(uint8_t)out_t->zero_point, (size_t)(bb - a) * wc);
-        return SCOUT_OK;
-      }
-      nn_pad_params_t p;
-      pad_params(m, l, &p);
-      p.before[1] = tl.i0 + l->pad_top - tl.r0;
-      p.after[1] = tl.r1 - (tl.i1 + l->pad_top);
-      nn_dims_t id = {1, tl.i1 - tl.i0, in_t->dims[2], nch};
-      nn_dims_t od = {1, nrows, out_t->dims[2], nch};
-      nn_range_t r = {a, bb, 0, nch};
-      return nn_pad_s8_range(&p, &id, in, &od, out, &r);
-    }
-    default: {
-      int32_t a, bb;
-      split_range(tl.e1 - tl.e0, core, cores, &a, &bb);
-      if (a == bb) {
-        return SCOUT_OK;
-      }
-      if (l->op == NN_OP_ADD) {
-        nn_add_params_t p;
-        add_params(m, l, &p);
-        return e->dispatch->add(&p, in + a, (const int8_t *)(j->l1 + j->lay.in2[b]) + a, out + a,
-                                bb - a);
-      }
-      if (l->op == NN_OP_LOGISTIC) {
-        return nn_logistic_s8((const int8_t *)(j->l1 + j->lay.lut), in + a, out + a, bb - a);
-      }
-      nn_requant_params_t p;
-      requant_params(m, l, &p);
-      return nn_quantize_s8_s8(&p, in + a, out + a, bb - a);
-    }
+    case NN_OP_DEPTHWISE_CONV_2D:
+      return tile_conv(j, &tl, b, core, cores);
+    case NN_OP_PAD:
+      return tile_pad(j, &tl, b, core, cores);
+    default:
+      return tile_elementwise(j, &tl, b, core, cores);
   }
 }
 
