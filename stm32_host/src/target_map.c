@@ -25,6 +25,8 @@ void target_map_config_default(target_map_config_t *cfg) {
   cfg->camera.pitch_deg = 0.0f;
   cfg->camera.forward_m = 0.03f;
   cfg->camera.up_m = 0.0f;
+  cfg->camera.k1 = -0.05f;
+  cfg->camera.k2 = 0.0f;
   cfg->object_height_m[0] = 0.25f;
   cfg->object_height_m[1] = 0.12f;
   cfg->object_radius_m[0] = 0.035f;
@@ -61,6 +63,8 @@ static const float_rule_t k_float_rules[] = {
     RULE(camera.pitch_deg, -45.0f, 45.0f),
     RULE(camera.forward_m, -1.0f, 1.0f),
     RULE(camera.up_m, -1.0f, 1.0f),
+    RULE(camera.k1, -0.5f, 0.5f),
+    RULE(camera.k2, -0.5f, 0.5f),
     RULE(object_height_m[0], 0.01f, 5.0f),
     RULE(object_height_m[1], 0.01f, 5.0f),
     RULE(object_radius_m[0], 0.0f, 1.0f),
@@ -99,6 +103,18 @@ static const char *check_ints(const target_map_config_t *cfg) {
   return NULL;
 }
 
+static float radial(const target_map_camera_t *cam, float r2) {
+  return 1.0f + cam->k1 * r2 + cam->k2 * r2 * r2;
+}
+
+// Normalised distorted radius of the frame's left / right edge (the field of view spans the frame
+// edge to edge, as in the simulator); not positive when k1, k2 fold the edge back.
+static float edge_radius(const target_map_camera_t *cam) {
+  const float half = 0.5f * cam->hfov_deg;
+  const float xu = angle_sin_deg(half) / angle_cos_deg(half);
+  return xu * radial(cam, xu * xu);
+}
+
 scout_status_t target_map_config_check(const target_map_config_t *cfg, const char **field) {
   const char *bad = cfg == NULL ? "cfg" : check_ints(cfg);
   for (size_t i = 0; bad == NULL && i < sizeof(k_float_rules) / sizeof(k_float_rules[0]); ++i) {
@@ -108,6 +124,9 @@ scout_status_t target_map_config_check(const target_map_config_t *cfg, const cha
     if (!(v >= r->lo && v <= r->hi)) {
       bad = r->name;
     }
+  }
+  if (bad == NULL && !(edge_radius(&cfg->camera) > 0.0f)) {
+    bad = "camera.k1";
   }
   if (field != NULL) {
     *field = bad;
@@ -126,8 +145,7 @@ scout_status_t target_map_init(target_map_t *tm, const target_map_config_t *cfg)
   } else {
     target_map_config_default(&tm->cfg);
   }
-  const float half = 0.5f * tm->cfg.camera.hfov_deg;
-  tm->focal_px = 0.5f * (float)tm->cfg.camera.width_px * angle_cos_deg(half) / angle_sin_deg(half);
+  tm->focal_px = 0.5f * (float)tm->cfg.camera.width_px / edge_radius(&tm->cfg.camera);
   return st;
 }
 
@@ -326,16 +344,36 @@ static bool box_valid(const target_map_t *tm, const link_box_t *box) {
   return box->xmin < box->xmax && box->ymin < box->ymax;
 }
 
+// Undistorted / distorted radius ratio at normalised distorted radius rd: Newton's method on
+// r (1 + k1 r^2 + k2 r^4) = rd, a fixed number of steps (converged to float precision well before).
+static float undistort_scale(const target_map_camera_t *cam, float rd) {
+  if (rd < 1e-9f) {
+    return 1.0f;
+  }
+  float r = rd;
+  for (int i = 0; i < 8; ++i) {
+    const float r2 = r * r;
+    const float df = 1.0f + 3.0f * cam->k1 * r2 + 5.0f * cam->k2 * r2 * r2;
+    if (df > 0.0f) {
+      r -= (r * radial(cam, r2) - rd) / df;
+    }
+  }
+  return r / rd;
+}
+
 // Body-frame direction (forward, left, up) of the ray through pixel (u, v), camera forward = 1.
 static void cam_ray(const target_map_t *tm, float u, float v, float dir[3]) {
   const target_map_camera_t *cam = &tm->cfg.camera;
-  const float left = -(u - 0.5f * (float)cam->width_px) / tm->focal_px;
-  const float up = -(v - 0.5f * (float)cam->height_px) / tm->focal_px;
+  const float xd = (u - 0.5f * (float)(cam->width_px - 1u)) / tm->focal_px;
+  const float yd = (v - 0.5f * (float)(cam->height_px - 1u)) / tm->focal_px;
+  const float k = undistort_scale(cam, angle_sqrtf(xd * xd + yd * yd));
+  const float left = -xd * k;
+  const float up = -yd * k;
   const float c = angle_cos_deg(cam->pitch_deg);
   const float s = angle_sin_deg(cam->pitch_deg);
-  dir[0] = c + up * s;
+  dir[0] = c - up * s;
   dir[1] = left;
-  dir[2] = up * c - s;
+  dir[2] = s + up * c;
 }
 
 static void floor_source(const target_map_t *tm, const link_box_t *box, box_geom_t *g) {

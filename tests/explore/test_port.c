@@ -340,7 +340,8 @@ static bool detections_script(int i) {
   }
   if (i == 20) {
     // A tin can 30 px tall straight ahead, captured 5 steps after the heartbeat. On the ground
-    // the floor method is out (camera below 5 cm): the size gives 0.674 m to its near side.
+    // the floor method is out (camera below 5 cm): the size gives 0.706 m to its near side
+    // (focal 176.5 px: 87 deg over 320 px with the default k1 = -0.05).
     link_detections_t det;
     memset(&det, 0, sizeof(det));
     det.timestamp_ms = 100u + 5u * 20u;
@@ -358,7 +359,7 @@ static bool detections_script(int i) {
     UT_EQ(l_lk_boxes, 1);
     UT_EQ(l_tgt_n, 1);
     UT_EQ(l_tgt_c[0], 2);
-    UT_NEAR(l_tgt_x[0], 3.25f + 0.03f + 0.674f + 0.033f, 0.01f);
+    UT_NEAR(l_tgt_x[0], 3.25f + 0.03f + 0.706f + 0.033f, 0.01f);
     UT_NEAR(l_tgt_y[0], 2.75f, 0.01f);
     UT_EQ(l_tgt_s[0], 1);
     UT_EQ(l_tgt_t[0], 1000u + 11u * 20u + 100u);  // the heartbeat came at tick 1000 + 11 * 20

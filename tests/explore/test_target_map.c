@@ -43,26 +43,46 @@ static void to_camera(const target_map_config_t *cfg, const target_map_pose_t *p
   const float fwd_b = c * (wx - camx) + s * (wy - camy);
   const float left_b = -s * (wx - camx) + c * (wy - camy);
   const float up_b = zz - (p->z + cfg->camera.up_m);
+  // Pitch positive = looking up: the optical axis is (cos, sin) in the (forward, up) plane.
   const float cp = angle_cos_deg(cfg->camera.pitch_deg);
   const float sp = angle_sin_deg(cfg->camera.pitch_deg);
-  *fc = cp * fwd_b - sp * up_b;
-  *upc = sp * fwd_b + cp * up_b;
+  *fc = cp * fwd_b + sp * up_b;
+  *upc = -sp * fwd_b + cp * up_b;
   *left = left_b;
 }
 
+static float radial(const target_map_config_t *cfg, float r2) {
+  return 1.0f + cfg->camera.k1 * r2 + cfg->camera.k2 * r2 * r2;
+}
+
+// The field of view spans the frame edge to edge; the edge sees the distorted tan(hfov / 2).
 static float focal(const target_map_config_t *cfg) {
   const float half = 0.5f * cfg->camera.hfov_deg;
-  return 0.5f * (float)cfg->camera.width_px * angle_cos_deg(half) / angle_sin_deg(half);
+  const float xu = angle_sin_deg(half) / angle_cos_deg(half);
+  return 0.5f * (float)cfg->camera.width_px / (xu * radial(cfg, xu * xu));
+}
+
+// Pixel of a camera-frame point (forward fc, up, left): distorted pinhole, pixel centres at
+// integers, principal point at the frame centre. Points beyond the horizontal field of view are
+// flagged in g_outside (the distortion polynomial would fold them back into the frame).
+static int g_outside;
+static void to_pixel(const target_map_config_t *cfg, float fc, float upc, float left, float *u,
+                     float *v) {
+  const float xu = -left / fc;
+  const float yu = -upc / fc;
+  const float half = 0.5f * cfg->camera.hfov_deg;
+  const float edge = angle_sin_deg(half) / angle_cos_deg(half);
+  g_outside |= xu > edge || xu < -edge || yu > edge || yu < -edge;
+  const float k = radial(cfg, xu * xu + yu * yu);
+  *u = 0.5f * (float)(cfg->camera.width_px - 1u) + focal(cfg) * xu * k;
+  *v = 0.5f * (float)(cfg->camera.height_px - 1u) + focal(cfg) * yu * k;
 }
 
 // The box a renderer would draw around an upright cylinder: bottom = nearest point of the base,
-// top = highest image point of the top disc (its far rim when seen from above), width = the
-// diameter at the near side's depth. Returns 0 when the box leaves the frame.
+// top = highest image point of the top disc (its far rim when seen from above), sides = the
+// near side +/- the radius. Returns 0 when the box leaves the frame.
 static int project(const target_map_config_t *cfg, const target_map_pose_t *p, const object_t *o,
                    float px_noise, link_box_t *box) {
-  const float f = focal(cfg);
-  const float cx = 0.5f * (float)cfg->camera.width_px;
-  const float cy = 0.5f * (float)cfg->camera.height_px;
   const float c = angle_cos_deg(p->yaw_deg);
   const float s = angle_sin_deg(p->yaw_deg);
   const float camx = p->x + c * cfg->camera.forward_m;
@@ -76,23 +96,26 @@ static int project(const target_map_config_t *cfg, const target_map_pose_t *p, c
   if (fc <= 0.05f) {
     return 0;
   }
-  const float v_bottom = cy - f * upc / fc;
-  const float u_centre = cx - f * left / fc;
-  const float half_w = f * r / fc;
+  g_outside = 0;
+  float u_left, u_right, u_mid, v_bottom, v_side;
+  to_pixel(cfg, fc, upc, left + r, &u_left, &v_side);
+  to_pixel(cfg, fc, upc, left - r, &u_right, &v_side);
+  to_pixel(cfg, fc, upc, left, &u_mid, &v_bottom);
+  (void)u_mid;
   float v_top = 1e9f;
   for (int k = -1; k <= 1; k += 2) {
-    float fc2, upc2, left2;
+    float fc2, upc2, left2, u2, v2;
     to_camera(cfg, p, o->x + (float)k * r * ux, o->y + (float)k * r * uy, k_height[o->class_id - 1],
               &fc2, &upc2, &left2);
-    const float v = cy - f * upc2 / fc2;
-    v_top = v < v_top ? v : v_top;
+    to_pixel(cfg, fc2, upc2, left2, &u2, &v2);
+    v_top = v2 < v_top ? v2 : v_top;
   }
-  const int32_t xmin = round_px(u_centre - half_w + px_noise);
-  const int32_t xmax = round_px(u_centre + half_w + px_noise);
+  const int32_t xmin = round_px(u_left + px_noise);
+  const int32_t xmax = round_px(u_right + px_noise);
   const int32_t ymin = round_px(v_top - px_noise);
   const int32_t ymax = round_px(v_bottom + px_noise);
-  if (xmin < 0 || ymin < 0 || xmax > (int32_t)cfg->camera.width_px ||
-      ymax > (int32_t)cfg->camera.height_px) {
+  if (g_outside || xmin < 0 || ymin < 0 || xmax > (int32_t)cfg->camera.width_px - 1 ||
+      ymax > (int32_t)cfg->camera.height_px - 1) {
     return 0;
   }
   box->class_id = o->class_id;
@@ -183,7 +206,7 @@ static void test_tm_floor_estimate(void) {
   // A camera pitched down 10 deg: the floor ray still lands on the object.
   target_map_config_t cfg;
   target_map_config_default(&cfg);
-  cfg.camera.pitch_deg = 10.0f;
+  cfg.camera.pitch_deg = -10.0f;
   UT_EQ(target_map_init(&g_tm, &cfg), SCOUT_OK);
   UT_CHECK(project(&g_tm.cfg, &p1, &bottle_ahead, 0.0f, &box));
   UT_EQ(target_map_estimate(&g_tm, &box, &p1, &fix), SCOUT_OK);

@@ -15,8 +15,9 @@
 /// Kalman filter per target. Bad input is rejected and counted, never a crash.
 ///
 /// Frames and units: world frame of the state estimate (x, y in m, yaw in deg, counter-clockwise
-/// positive); body frame x forward, y left; pixels x right, y down, read as continuous image
-/// coordinates (0 = left / top edge, the frame centre at width / 2, height / 2); times in ms.
+/// positive); body frame x forward, y left; pixels x right, y down, the centre of the top-left
+/// pixel at (0, 0) and the principal point at ((width - 1) / 2, (height - 1) / 2), as the
+/// simulator's camera (sim_host/include/sim/camera_model.hpp); times in ms.
 #ifndef EXPLORE_TARGET_MAP_H
 #define EXPLORE_TARGET_MAP_H
 
@@ -44,14 +45,16 @@ extern "C" {
 #define TARGET_MAP_SRC_SIZE 2u
 #define TARGET_MAP_SRC_TOF 4u
 
-/// Pinhole camera of the AI-deck (HM01B0), mounted on the drone looking forward.
+/// Pinhole camera of the AI-deck (HM01B0) with radial distortion, mounted on the drone looking
+/// forward. Defaults = the simulator's CameraRigParams (the lens figures are unconfirmed there).
 typedef struct target_map_camera {
-  uint16_t width_px;   ///< frame width, pixels; 320
-  uint16_t height_px;  ///< frame height, pixels; 240
-  float hfov_deg;      ///< horizontal field of view, (10, 170) deg; 87 (square pixels)
-  float pitch_deg;     ///< optical axis below the horizon, [-45, 45] deg; 0
-  float forward_m;     ///< camera ahead of the drone's centre, m; 0.03
-  float up_m;          ///< camera above the drone's centre (the estimate's z), m; 0
+  uint16_t width_px;   ///< frame width, pixels, 2..4096; 320
+  uint16_t height_px;  ///< frame height, pixels, 2..4096; 240
+  float hfov_deg;   ///< horizontal field of view, edge to edge, [10, 170] deg; 87 (square pixels)
+  float pitch_deg;  ///< optical axis above the horizon (positive = looking up), [-45, 45] deg; 0
+  float forward_m;  ///< camera ahead of the drone's centre, m; 0.03
+  float up_m;       ///< camera above the drone's centre (the estimate's z), m; 0
+  float k1, k2;     ///< radial distortion x_d = x_u (1 + k1 r^2 + k2 r^4), [-0.5, 0.5]; -0.05, 0
 } target_map_camera_t;
 
 /// Every constant of the map. Fill with target_map_config_default() and change what you need.
