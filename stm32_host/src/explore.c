@@ -236,15 +236,21 @@ typedef struct explore_step_ctx {
   uint32_t elapsed_ms;        // time since the previous step; 0 when unknown or not trusted
   uint32_t dt_ms;             // elapsed_ms bounded, for ramps and timers
   uint32_t conds;             // EXPLORE_COND_* bits
-  explore_sense_t sense;
-  explore_cmd_t cmd;
+  // The view and the command live in explore_step()'s frame: only they are handed to the guard
+  // and the policies, so the compiler keeps the rest of the context in registers.
+  explore_sense_t *sense;
+  explore_cmd_t *cmd;
   explore_output_t out;
 } explore_step_ctx_t;
 
-static const explore_output_t k_out_off = {0.0f, 0.0f, 0.0f, 0.0f, EXPLORE_MODE_EMERGENCY,
-                                           0,    false};
+// Zero setpoint, motors off: the output before a mode action, and without an explore_t.
+static explore_output_t output_off(void) {
+  explore_output_t out = {0.0f, 0.0f, 0.0f, 0.0f, EXPLORE_MODE_EMERGENCY, 0, false};
+  return out;
+}
 
-static void step_begin(explore_step_ctx_t *x, explore_t *ex, const explore_input_t *in) {
+static void step_begin(explore_step_ctx_t *x, explore_t *ex, const explore_input_t *in,
+                       explore_sense_t *sense, explore_cmd_t *cmd) {
   x->ex = ex;
   x->cfg = &ex->cfg;
   x->in = in;
@@ -255,10 +261,12 @@ static void step_begin(explore_step_ctx_t *x, explore_t *ex, const explore_input
   x->elapsed_ms = 0;
   x->dt_ms = ex->cfg.step_period_ms;
   x->conds = 0;
-  x->cmd.vx = 0.0f;
-  x->cmd.vy = 0.0f;
-  x->cmd.yaw_rate_dps = 0.0f;
-  x->out = k_out_off;
+  x->sense = sense;
+  x->cmd = cmd;
+  x->cmd->vx = 0.0f;
+  x->cmd->vy = 0.0f;
+  x->cmd->yaw_rate_dps = 0.0f;
+  x->out = output_off();
   ex->counters.steps++;
 }
 
@@ -337,14 +345,14 @@ static void sense_tof(explore_step_ctx_t *x, int i, float max_m) {
     x->tof_hold = x->tof_hold || !fresh;
   }
   if (i <= EXPLORE_TOF_RIGHT) {
-    x->sense.fresh |= fresh ? (uint8_t)EXPLORE_TOF_BIT(i) : 0u;
-    x->sense.range_m[i] = fresh ? ex->tof[i].range_m : max_m;
+    x->sense->fresh |= fresh ? (uint8_t)EXPLORE_TOF_BIT(i) : 0u;
+    x->sense->range_m[i] = fresh ? ex->tof[i].range_m : max_m;
   }
 }
 
 // Sense view: the pose and ranges the guard and the policies read (zeros for a bad estimate).
 static void step_sense(explore_step_ctx_t *x) {
-  explore_sense_t *s = &x->sense;
+  explore_sense_t *s = x->sense;
   const explore_state_t *st = x->est_ok ? &x->in->state : NULL;
   s->fresh = 0;
   s->dt_ms = x->dt_ms;
@@ -393,23 +401,40 @@ static bool cond_fatal(const explore_step_ctx_t *x) {
          ex->back_steps > x->cfg->time_fault_steps;
 }
 
-static uint32_t bit_if(bool cond, uint32_t bit) {
-  return cond ? bit : 0u;
-}
-
+// Conditions: a flat list, one named predicate per supervisor bit.
 static void step_conditions(explore_step_ctx_t *x) {
   explore_t *ex = x->ex;
   uint32_t c = 0;
-  c |= bit_if(ex->start_req, EXPLORE_COND_START);
-  c |= bit_if(ex->stop_req, EXPLORE_COND_STOP);
-  c |= bit_if(cond_at_height(x), EXPLORE_COND_AT_HEIGHT);
-  c |= bit_if(cond_takeoff_timeout(x), EXPLORE_COND_TAKEOFF_TIMEOUT);
-  c |= bit_if(cond_timer(x), EXPLORE_COND_TIMER);
-  c |= bit_if(cond_hold(x), EXPLORE_COND_HOLD);
-  c |= bit_if(x->tof_dead, EXPLORE_COND_SENSOR_DEAD);
-  c |= bit_if(ex->battery_low, EXPLORE_COND_BATTERY_LOW);
-  c |= bit_if(cond_fatal(x), EXPLORE_COND_FATAL);
-  c |= bit_if(cond_on_ground(x), EXPLORE_COND_ON_GROUND);
+  if (ex->start_req) {
+    c |= EXPLORE_COND_START;
+  }
+  if (ex->stop_req) {
+    c |= EXPLORE_COND_STOP;
+  }
+  if (cond_at_height(x)) {
+    c |= EXPLORE_COND_AT_HEIGHT;
+  }
+  if (cond_takeoff_timeout(x)) {
+    c |= EXPLORE_COND_TAKEOFF_TIMEOUT;
+  }
+  if (cond_timer(x)) {
+    c |= EXPLORE_COND_TIMER;
+  }
+  if (cond_hold(x)) {
+    c |= EXPLORE_COND_HOLD;
+  }
+  if (x->tof_dead) {
+    c |= EXPLORE_COND_SENSOR_DEAD;
+  }
+  if (ex->battery_low) {
+    c |= EXPLORE_COND_BATTERY_LOW;
+  }
+  if (cond_fatal(x)) {
+    c |= EXPLORE_COND_FATAL;
+  }
+  if (cond_on_ground(x)) {
+    c |= EXPLORE_COND_ON_GROUND;
+  }
   x->conds = c;
   // A request is taken by the step that sees it, whatever the supervisor makes of it.
   ex->start_req = false;
@@ -433,10 +458,10 @@ static void mode_explore(explore_step_ctx_t *x) {
   explore_t *ex = x->ex;
   ex->z_sp = x->cfg->takeoff_height_m;
   if (!ex->policy_ready) {
-    reset_policy(ex, &x->sense);
+    reset_policy(ex, x->sense);
   }
-  if (!explore_guard_step(&ex->guard, x->cfg, &x->sense, &x->cmd)) {
-    step_policy(ex, &x->sense, &x->cmd);
+  if (!explore_guard_step(&ex->guard, x->cfg, x->sense, x->cmd)) {
+    step_policy(ex, x->sense, x->cmd);
   }
 }
 
@@ -469,7 +494,7 @@ static void step_mode_action(explore_step_ctx_t *x) {
       break;
     case EXPLORE_MODE_HOVER:
       // Hover keeps backing off from a wall seen by a sensor that is still fresh.
-      (void)explore_guard_step(&ex->guard, x->cfg, &x->sense, &x->cmd);
+      (void)explore_guard_step(&ex->guard, x->cfg, x->sense, x->cmd);
       break;
     case EXPLORE_MODE_LAND:
     case EXPLORE_MODE_EMERGENCY:
@@ -494,9 +519,9 @@ static void step_output(explore_step_ctx_t *x) {
     ex->counters.turns = turns;
   }
   if (out->motors_on) {
-    out->vx = explore_clamp_finitef(x->cmd.vx, c->max_speed_mps);
-    out->vy = explore_clamp_finitef(x->cmd.vy, c->max_speed_mps);
-    out->yaw_rate_dps = explore_clamp_finitef(x->cmd.yaw_rate_dps, c->max_yaw_rate_dps);
+    out->vx = explore_clamp_finitef(x->cmd->vx, c->max_speed_mps);
+    out->vy = explore_clamp_finitef(x->cmd->vy, c->max_speed_mps);
+    out->yaw_rate_dps = explore_clamp_finitef(x->cmd->yaw_rate_dps, c->max_yaw_rate_dps);
     out->z_m = explore_maxf(explore_clamp_finitef(ex->z_sp, c->max_height_m), 0.0f);
   }
   ex->last_out = *out;
@@ -504,10 +529,12 @@ static void step_output(explore_step_ctx_t *x) {
 
 explore_output_t explore_step(explore_t *ex, const explore_input_t *in) {
   if (ex == NULL) {
-    return k_out_off;
+    return output_off();
   }
+  explore_sense_t sense;
+  explore_cmd_t cmd;
   explore_step_ctx_t x;
-  step_begin(&x, ex, in);
+  step_begin(&x, ex, in, &sense, &cmd);
   step_clock(&x);
   step_check_inputs(&x);
   step_sense(&x);

@@ -157,10 +157,10 @@ static explore_wall_event_t wall_start_turn_away(const wall_ctx_t *x) {
   return EXPLORE_WALL_EV_TURN_AWAY;
 }
 
-static explore_wall_event_t wall_start_turn_toward(const wall_ctx_t *x) {
-  explore_wall_t *p = x->p;
+static explore_wall_event_t wall_start_turn_toward(explore_wall_t *p, const explore_config_t *cfg,
+                                                   const explore_sense_t *s, float side) {
   p->turns++;
-  explore_turn_begin(&p->turn, x->side * 90.0f, x->s->yaw_deg, x->cfg);
+  explore_turn_begin(&p->turn, side * 90.0f, s->yaw_deg, cfg);
   p->state = EXPLORE_WALL_TURN_TOWARD;
   return EXPLORE_WALL_EV_TURN_TOWARD;
 }
@@ -224,7 +224,7 @@ static explore_wall_event_t wall_turn_away(const wall_ctx_t *x) {
 static explore_wall_event_t wall_advance(const wall_ctx_t *x) {
   x->cmd->vx = x->cfg->speed_mps;
   if (travelled(x->p, x->s) >= x->cfg->wall_advance_m) {
-    return wall_start_turn_toward(x);
+    return wall_start_turn_toward(x->p, x->cfg, x->s, x->side);
   }
   return EXPLORE_WALL_EV_NONE;
 }
@@ -245,7 +245,7 @@ static explore_wall_event_t wall_reacquire(const wall_ctx_t *x) {
   if (p->seen_ms > x->cfg->confirm_ms) {
     p->state = EXPLORE_WALL_FOLLOW;
   } else if (travelled(p, x->s) >= x->cfg->wall_reacquire_m) {
-    return wall_start_turn_toward(x);
+    return wall_start_turn_toward(x->p, x->cfg, x->s, x->side);
   }
   return EXPLORE_WALL_EV_NONE;
 }
