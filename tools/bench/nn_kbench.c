@@ -157,16 +157,24 @@ static double time_layer(const nn_dispatch_t *t, const layer_t *l, int iters, in
   return samples[iters / 2];
 }
 
-int main(int argc, char **argv) {
-  int iters = 15;
-  const char *only = NULL;
+typedef struct kbench {
+  int iters;                /* 1..101 */
+  const char *only;         /* a layer-name prefix, or NULL for all */
+  const nn_dispatch_t *ref; /* the portable kernels */
+  const nn_dispatch_t *fast;
+  double peak; /* GMAC/s of the instructions the fast path uses */
+  int8_t *ref_out;
+} kbench_t;
+
+/* --iters and --only; --kernels is checked by kbench_select once the buffers exist. */
+static int kbench_parse(int argc, char **argv, kbench_t *x) {
   for (int i = 1; i < argc; ++i) {
     if (strcmp(argv[i], "--iters") == 0 && i + 1 < argc) {
-      iters = atoi(argv[++i]);
+      x->iters = atoi(argv[++i]);
     } else if (strcmp(argv[i], "--kernels") == 0 && i + 1 < argc) {
-      ++i; /* handled below */
+      ++i;
     } else if (strcmp(argv[i], "--only") == 0 && i + 1 < argc) {
-      only = argv[++i];
+      x->only = argv[++i];
     } else {
       fprintf(stderr,
               "usage: %s [--iters N (1..101)] [--only NAME-PREFIX] [--kernels "
@@ -175,27 +183,33 @@ int main(int argc, char **argv) {
       return 2;
     }
   }
-  if (iters < 1 || iters > 101) {
+  if (x->iters < 1 || x->iters > 101) {
     fprintf(stderr, "error: --iters must be in 1..101\n");
     return 2;
   }
-  const size_t big = (size_t)240 * 320 * 32 + 64;
-  g_in = malloc(big);
-  g_in2 = malloc(big);
-  g_w = malloc((size_t)1280 * 960);
-  g_out = malloc(big);
-  int8_t *ref_out = malloc(big);
-  if (g_in == NULL || g_in2 == NULL || g_w == NULL || g_out == NULL || ref_out == NULL) {
+  return 0;
+}
+
+enum { KBENCH_BIG = 240 * 320 * 32 + 64, KBENCH_WEIGHTS = 1280 * 960 };
+
+/* Inputs, weights and quantization from srand(1): the same figures every run. */
+static int kbench_alloc(kbench_t *x) {
+  g_in = malloc(KBENCH_BIG);
+  g_in2 = malloc(KBENCH_BIG);
+  g_w = malloc(KBENCH_WEIGHTS);
+  g_out = malloc(KBENCH_BIG);
+  x->ref_out = malloc(KBENCH_BIG);
+  if (g_in == NULL || g_in2 == NULL || g_w == NULL || g_out == NULL || x->ref_out == NULL) {
     fprintf(stderr, "error: out of memory\n");
     return 1;
   }
   srand(1);
-  for (size_t i = 0; i < big; ++i) {
+  for (size_t i = 0; i < KBENCH_BIG; ++i) {
     g_in[i] = (int8_t)(rand() % 256 - 128);
     g_in2[i] = (int8_t)(rand() % 256 - 128);
     g_out[i] = 0;
   }
-  for (size_t i = 0; i < (size_t)1280 * 960; ++i) {
+  for (size_t i = 0; i < KBENCH_WEIGHTS; ++i) {
     g_w[i] = (int8_t)(rand() % 255 - 127);
   }
   for (int i = 0; i < 2048; ++i) {
@@ -203,23 +217,36 @@ int main(int argc, char **argv) {
     g_mult[i] = 1073741824 + rand() % 1000000000;
     g_shift[i] = -8 - rand() % 3;
   }
-  const nn_dispatch_t *ref = nn_dispatch_ref();
-  const nn_dispatch_t *fast = nn_dispatch_select(NN_DISPATCH_AUTO);
+  return 0;
+}
+
+static const nn_dispatch_t *kernels_named(const char *k, const nn_dispatch_t *ref) {
+  return strcmp(k, "avx2") == 0         ? nn_dispatch_avx2()
+         : strcmp(k, "avx512vnni") == 0 ? nn_dispatch_vnni()
+         : strcmp(k, "avx512") == 0     ? nn_dispatch_avx512()
+         : strcmp(k, "ref") == 0        ? ref
+         : strcmp(k, "auto") == 0       ? nn_dispatch_select(NN_DISPATCH_AUTO)
+                                        : NULL;
+}
+
+/* The fast table: the last --kernels, AUTO without one. */
+static int kbench_select(int argc, char **argv, kbench_t *x) {
+  x->ref = nn_dispatch_ref();
+  x->fast = nn_dispatch_select(NN_DISPATCH_AUTO);
   for (int i = 1; i < argc; ++i) {
     if (strcmp(argv[i], "--kernels") == 0 && i + 1 < argc) {
       const char *k = argv[i + 1];
-      fast = strcmp(k, "avx2") == 0         ? nn_dispatch_avx2()
-             : strcmp(k, "avx512vnni") == 0 ? nn_dispatch_vnni()
-             : strcmp(k, "avx512") == 0     ? nn_dispatch_avx512()
-             : strcmp(k, "ref") == 0        ? ref
-             : strcmp(k, "auto") == 0       ? nn_dispatch_select(NN_DISPATCH_AUTO)
-                                            : NULL;
-      if (fast == NULL) {
+      x->fast = kernels_named(k, x->ref);
+      if (x->fast == NULL) {
         fprintf(stderr, "error: kernels '%s' not available on this CPU\n", k);
         return 2;
       }
     }
   }
+  return 0;
+}
+
+static void kbench_print_peak(kbench_t *x) {
   const double peak_avx2 = nn_peak_madd_gmacs();
   const double peak_vnni = nn_peak_vnni_gmacs();
   const double peak_512 = nn_peak_vnni512_gmacs();
@@ -232,42 +259,63 @@ int main(int argc, char **argv) {
   }
   printf("\n");
   /* The denominator is the peak of the instructions the fast path uses. */
-  const double peak = strcmp(fast->name, "avx512") == 0       ? peak_512
-                      : strcmp(fast->name, "avx512vnni") == 0 ? peak_vnni
-                                                              : peak_avx2;
+  x->peak = strcmp(x->fast->name, "avx512") == 0       ? peak_512
+            : strcmp(x->fast->name, "avx512vnni") == 0 ? peak_vnni
+                                                       : peak_avx2;
   printf("fast path: %s (%%peak against %.1f GMAC/s); median of %d calls after one warm-up\n\n",
-         fast->name, peak, iters);
+         x->fast->name, x->peak, x->iters);
+}
+
+/* One line per selected shape, then the totals; 1 when a kernel fails. */
+static int kbench_table(const kbench_t *x) {
   printf("%-27s %9s %9s %9s %9s %8s %7s %s\n", "layer", "MMAC", "ref ms", "fast ms", "GMAC/s",
          "speedup", "%peak", "same");
   double tot_ref = 0, tot_fast = 0, tot_macs = 0;
   for (size_t s = 0; s < sizeof k_shapes / sizeof k_shapes[0]; ++s) {
-    if (only != NULL && strncmp(k_shapes[s].name, only, strlen(only)) != 0) {
+    if (x->only != NULL && strncmp(k_shapes[s].name, x->only, strlen(x->only)) != 0) {
       continue;
     }
     layer_t l;
     make_layer(&k_shapes[s], &l);
-    const double tr = time_layer(ref, &l, iters < 5 ? iters : 5, ref_out);
-    const double tf = time_layer(fast, &l, iters, NULL);
+    const double tr = time_layer(x->ref, &l, x->iters < 5 ? x->iters : 5, x->ref_out);
+    const double tf = time_layer(x->fast, &l, x->iters, NULL);
     if (tr < 0 || tf < 0) {
       fprintf(stderr, "error: layer %s failed\n", k_shapes[s].name);
       return 1;
     }
-    const int same = memcmp(ref_out, g_out, (size_t)nn_dims_count(&l.out)) == 0;
+    const int same = memcmp(x->ref_out, g_out, (size_t)nn_dims_count(&l.out)) == 0;
     const double g = l.macs / tf * 1e-9;
     printf("%-27s %9.2f %9.3f %9.3f %9.2f %7.1fx %6.1f%% %s\n", k_shapes[s].name, l.macs * 1e-6,
-           tr * 1e3, tf * 1e3, g, tr / tf, 100.0 * g / peak, same ? "yes" : "NO");
+           tr * 1e3, tf * 1e3, g, tr / tf, 100.0 * g / x->peak, same ? "yes" : "NO");
     tot_ref += tr;
     tot_fast += tf;
     tot_macs += l.macs;
   }
   printf("%-27s %9.2f %9.3f %9.3f %9.2f %7.1fx %6.1f%%\n", "total", tot_macs * 1e-6, tot_ref * 1e3,
          tot_fast * 1e3, tot_macs / tot_fast * 1e-9, tot_ref / tot_fast,
-         100.0 * tot_macs / tot_fast * 1e-9 / peak);
+         100.0 * tot_macs / tot_fast * 1e-9 / x->peak);
+  return 0;
+}
+
+int main(int argc, char **argv) {
+  kbench_t x = {15, NULL, NULL, NULL, 0.0, NULL};
+  int rc = kbench_parse(argc, argv, &x);
+  if (rc != 0) {
+    return rc;
+  }
+  rc = kbench_alloc(&x);
+  if (rc == 0) {
+    rc = kbench_select(argc, argv, &x);
+  }
+  if (rc == 0) {
+    kbench_print_peak(&x);
+    rc = kbench_table(&x);
+  }
   free(g_pack);
-  free(ref_out);
+  free(x.ref_out);
   free(g_in);
   free(g_in2);
   free(g_w);
   free(g_out);
-  return 0;
+  return rc;
 }
