@@ -217,33 +217,33 @@ static uint32_t place(const nn_plan_t *plan, const life_t *life, const uint16_t 
   return best;
 }
 
-scout_status_t nn_plan_make(nn_plan_t *plan, const nn_model_t *model, uint32_t l2_budget,
-                            uint32_t l1_budget, char *msg, size_t msg_size) {
-  nn_msg_t m;
-  nn_msg_init(&m, msg, msg_size);
-  if (plan == NULL || model == NULL || model->header == NULL) {
-    nn_msg_str(&m, "no plan or model");
-    return SCOUT_ERR_ARG;
-  }
-  memset(plan, 0, sizeof(*plan));
-  plan->l2_budget = l2_budget ? l2_budget : NN_PLAN_L2_BUDGET;
-  plan->l1_budget = l1_budget ? l1_budget : NN_PLAN_L1_BUDGET;
-  const nn_model_header_t *h = model->header;
-  plan->num_layers = h->num_layers;
-
+// Planning state of nn_plan_make: the model, the plan being filled and the tensor lifetimes.
+typedef struct plan_ctx {
+  nn_plan_t *plan;
+  const nn_model_t *model;
+  const nn_model_header_t *h;
+  nn_msg_t msg;
   life_t life[NN_MAX_TENSORS];
+  uint16_t order[NN_MAX_TENSORS];  // live activations by decreasing size
+  uint32_t num_order;
+} plan_ctx_t;
+
+// First and last layer that touch each tensor; the input lives from layer 0, the outputs until
+// the end (the SSD stage reads them).
+static void plan_lifetimes(plan_ctx_t *c) {
+  const nn_model_header_t *h = c->h;
+  life_t *life = c->life;
   for (uint32_t i = 0; i < h->num_tensors; ++i) {
     life[i].first = -1;
     life[i].last = -1;
-    life[i].bytes = nn_model_tensor_bytes(&model->tensors[i]);
+    life[i].bytes = nn_model_tensor_bytes(&c->model->tensors[i]);
   }
   life[h->input_tensor].first = 0;
   life[h->input_tensor].last = 0;
   for (uint32_t li = 0; li < h->num_layers; ++li) {
-    const nn_model_layer_t *l = &model->layers[li];
+    const nn_model_layer_t *l = &c->model->layers[li];
     for (uint32_t k = 0; k < l->num_inputs; ++k) {
-      uint16_t id = nn_model_layer_input(model, l, k);
-      life[id].last = (int32_t)li;
+      life[nn_model_layer_input(c->model, l, k)].last = (int32_t)li;
     }
     life[l->output].first = (int32_t)li;
     if (life[l->output].last < (int32_t)li) {
@@ -252,101 +252,142 @@ scout_status_t nn_plan_make(nn_plan_t *plan, const nn_model_t *model, uint32_t l
   }
   life[h->box_tensor].last = (int32_t)h->num_layers;
   life[h->score_tensor].last = (int32_t)h->num_layers;
+}
 
-  // Activations by decreasing size (insertion sort, stable by id).
-  uint16_t order[NN_MAX_TENSORS];
+// Live activations by decreasing size (insertion sort, stable by id).
+static void plan_sort_by_size(plan_ctx_t *c) {
   uint32_t n = 0;
-  for (uint32_t i = 0; i < h->num_tensors; ++i) {
-    if (model->tensors[i].kind == NN_TENSOR_ACTIVATION && life[i].first >= 0) {
+  for (uint32_t i = 0; i < c->h->num_tensors; ++i) {
+    if (c->model->tensors[i].kind == NN_TENSOR_ACTIVATION && c->life[i].first >= 0) {
       uint32_t j = n++;
-      while (j > 0 && life[order[j - 1]].bytes < life[i].bytes) {
-        order[j] = order[j - 1];
+      while (j > 0 && c->life[c->order[j - 1]].bytes < c->life[i].bytes) {
+        c->order[j] = c->order[j - 1];
         --j;
       }
-      order[j] = (uint16_t)i;
+      c->order[j] = (uint16_t)i;
     }
   }
-  for (uint32_t k = 0; k < n; ++k) {
-    uint32_t t = order[k];
-    uint32_t off = place(plan, life, order, k, t, NN_REGION_L2);
-    uint8_t region = NN_REGION_L2;
-    if ((uint64_t)off + life[t].bytes > plan->l2_budget) {
-      region = NN_REGION_L3;
-      off = place(plan, life, order, k, t, NN_REGION_L3);
-      plan->l3_tensors++;
-    }
-    plan->tensors[t].offset = off;
-    plan->tensors[t].region = region;
-    uint32_t end = off + align_up(life[t].bytes);
-    if (region == NN_REGION_L2) {
-      uint32_t e2 = off + life[t].bytes;
-      if (e2 > plan->l2_peak_bytes) {
-        plan->l2_peak_bytes = e2;
-      }
-    } else if (end > plan->l3_peak_bytes) {
-      plan->l3_peak_bytes = end;
-    }
-  }
+  c->num_order = n;
+}
 
-  for (uint32_t li = 0; li < h->num_layers; ++li) {
-    const nn_model_layer_t *l = &model->layers[li];
-    nn_plan_layer_t *pl = &plan->layers[li];
-    uint32_t tiles = 1;
-    switch (l->op) {
-      case NN_OP_CONV_2D:
-      case NN_OP_DEPTHWISE_CONV_2D:
-        tiles = plan_conv(model, li, plan->l1_budget, pl);
-        break;
-      case NN_OP_PAD:
-        tiles = plan_conv(model, li, plan->l1_budget, pl);
-        break;
-      case NN_OP_ADD:
-      case NN_OP_LOGISTIC:
-      case NN_OP_QUANTIZE:
-        tiles = plan_elems(model, li, plan->l1_budget, pl);
-        break;
-      default:
-        pl->tiles = 0;  // L2-to-L2 copies
-        break;
-    }
-    if (tiles == 0) {
-      nn_msg_str(&m, "layer ");
-      nn_msg_int(&m, li);
-      nn_msg_str(&m, " (");
-      nn_msg_str(&m, nn_model_op_name(l->op));
-      nn_msg_str(&m, "): no tiling fits the L1 budget of ");
-      nn_msg_int(&m, plan->l1_budget);
-      nn_msg_str(&m, " bytes");
-      return SCOUT_ERR_NOSPACE;
-    }
-    if (pl->l1_bytes > plan->l1_peak_bytes) {
-      plan->l1_peak_bytes = pl->l1_bytes;
-    }
-    plan->total_tiles += pl->tiles;
-    // L3 traffic: weights, bias and requant once per inference; spilled activations read
-    // (the conv input once per channel chunk) and written.
-    uint64_t l3 = 0;
-    if (l->weights != NN_NO_TENSOR) {
-      l3 += nn_model_tensor_bytes(&model->tensors[l->weights]) + 8u * l->requant_count;
-    }
-    if (l->bias != NN_NO_TENSOR) {
-      l3 += nn_model_tensor_bytes(&model->tensors[l->bias]);
-    }
-    uint32_t reads = 1;
-    if (l->op == NN_OP_CONV_2D && pl->tile_ch > 0) {
-      reads = ceil_div((uint32_t)model->tensors[l->output].dims[3], pl->tile_ch);
-    }
-    for (uint32_t k = 0; k < l->num_inputs; ++k) {
-      uint16_t id = nn_model_layer_input(model, l, k);
-      if (plan->tensors[id].region == NN_REGION_L3) {
-        l3 += (uint64_t)life[id].bytes * reads;
-      }
-    }
-    if (plan->tensors[l->output].region == NN_REGION_L3) {
-      l3 += life[l->output].bytes;
-    }
-    pl->l3_bytes = (uint32_t)l3;
-    plan->l3_traffic_bytes += l3;
+// Places the k-th largest activation: in L2 if it fits the budget there, else in L3.
+static void plan_place_tensor(plan_ctx_t *c, uint32_t k) {
+  nn_plan_t *plan = c->plan;
+  uint32_t t = c->order[k];
+  uint32_t bytes = c->life[t].bytes;
+  uint32_t off = place(plan, c->life, c->order, k, t, NN_REGION_L2);
+  uint8_t region = NN_REGION_L2;
+  if ((uint64_t)off + bytes > plan->l2_budget) {
+    region = NN_REGION_L3;
+    off = place(plan, c->life, c->order, k, t, NN_REGION_L3);
+    plan->l3_tensors++;
   }
+  plan->tensors[t].offset = off;
+  plan->tensors[t].region = region;
+  uint32_t end = off + align_up(bytes);
+  if (region == NN_REGION_L2) {
+    if (off + bytes > plan->l2_peak_bytes) {
+      plan->l2_peak_bytes = off + bytes;
+    }
+  } else if (end > plan->l3_peak_bytes) {
+    plan->l3_peak_bytes = end;
+  }
+}
+
+// Tiles of layer li (0: none fits the L1 budget); RESHAPE and CONCATENATION are L2-to-L2
+// copies without tiles.
+static uint32_t plan_layer_tiles(plan_ctx_t *c, uint32_t li) {
+  nn_plan_layer_t *pl = &c->plan->layers[li];
+  switch (c->model->layers[li].op) {
+    case NN_OP_CONV_2D:
+    case NN_OP_DEPTHWISE_CONV_2D:
+    case NN_OP_PAD:
+      return plan_conv(c->model, li, c->plan->l1_budget, pl);
+    case NN_OP_ADD:
+    case NN_OP_LOGISTIC:
+    case NN_OP_QUANTIZE:
+      return plan_elems(c->model, li, c->plan->l1_budget, pl);
+    default:
+      pl->tiles = 0;
+      return 1;
+  }
+}
+
+// L3 traffic of layer li: weights, bias and requant once per inference; spilled activations
+// read (the conv input once per channel chunk) and written.
+static uint64_t plan_layer_l3(const plan_ctx_t *c, uint32_t li) {
+  const nn_model_t *model = c->model;
+  const nn_model_layer_t *l = &model->layers[li];
+  const nn_plan_t *plan = c->plan;
+  uint64_t l3 = 0;
+  if (l->weights != NN_NO_TENSOR) {
+    l3 += nn_model_tensor_bytes(&model->tensors[l->weights]) + 8u * l->requant_count;
+  }
+  if (l->bias != NN_NO_TENSOR) {
+    l3 += nn_model_tensor_bytes(&model->tensors[l->bias]);
+  }
+  uint32_t reads = 1;
+  if (l->op == NN_OP_CONV_2D && plan->layers[li].tile_ch > 0) {
+    reads = ceil_div((uint32_t)model->tensors[l->output].dims[3], plan->layers[li].tile_ch);
+  }
+  for (uint32_t k = 0; k < l->num_inputs; ++k) {
+    uint16_t id = nn_model_layer_input(model, l, k);
+    if (plan->tensors[id].region == NN_REGION_L3) {
+      l3 += (uint64_t)c->life[id].bytes * reads;
+    }
+  }
+  if (plan->tensors[l->output].region == NN_REGION_L3) {
+    l3 += c->life[l->output].bytes;
+  }
+  return l3;
+}
+
+static scout_status_t plan_layer(plan_ctx_t *c, uint32_t li) {
+  nn_plan_t *plan = c->plan;
+  nn_plan_layer_t *pl = &plan->layers[li];
+  if (plan_layer_tiles(c, li) == 0) {
+    nn_msg_str(&c->msg, "layer ");
+    nn_msg_int(&c->msg, li);
+    nn_msg_str(&c->msg, " (");
+    nn_msg_str(&c->msg, nn_model_op_name(c->model->layers[li].op));
+    nn_msg_str(&c->msg, "): no tiling fits the L1 budget of ");
+    nn_msg_int(&c->msg, plan->l1_budget);
+    nn_msg_str(&c->msg, " bytes");
+    return SCOUT_ERR_NOSPACE;
+  }
+  if (pl->l1_bytes > plan->l1_peak_bytes) {
+    plan->l1_peak_bytes = pl->l1_bytes;
+  }
+  plan->total_tiles += pl->tiles;
+  uint64_t l3 = plan_layer_l3(c, li);
+  pl->l3_bytes = (uint32_t)l3;
+  plan->l3_traffic_bytes += l3;
   return SCOUT_OK;
+}
+
+scout_status_t nn_plan_make(nn_plan_t *plan, const nn_model_t *model, uint32_t l2_budget,
+                            uint32_t l1_budget, char *msg, size_t msg_size) {
+  plan_ctx_t c;
+  nn_msg_init(&c.msg, msg, msg_size);
+  if (plan == NULL || model == NULL || model->header == NULL) {
+    nn_msg_str(&c.msg, "no plan or model");
+    return SCOUT_ERR_ARG;
+  }
+  memset(plan, 0, sizeof(*plan));
+  plan->l2_budget = l2_budget ? l2_budget : NN_PLAN_L2_BUDGET;
+  plan->l1_budget = l1_budget ? l1_budget : NN_PLAN_L1_BUDGET;
+  plan->num_layers = model->header->num_layers;
+  c.plan = plan;
+  c.model = model;
+  c.h = model->header;
+  plan_lifetimes(&c);
+  plan_sort_by_size(&c);
+  for (uint32_t k = 0; k < c.num_order; ++k) {
+    plan_place_tensor(&c, k);
+  }
+  scout_status_t st = SCOUT_OK;
+  for (uint32_t li = 0; li < c.h->num_layers && st == SCOUT_OK; ++li) {
+    st = plan_layer(&c, li);
+  }
+  return st;
 }
