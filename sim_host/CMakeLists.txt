@@ -58,7 +58,8 @@ if(NOT TARGET explore)
 endif()
 
 # The firmware node and the lockstep flight loop: the exploration library runs unchanged.
-add_library(scout_sim STATIC src/stm32_node.cpp src/flight.cpp src/sweep.cpp src/report.cpp)
+add_library(scout_sim STATIC src/stm32_node.cpp src/flight.cpp src/flight_nodes.cpp
+                             src/flight_link.cpp src/sweep.cpp src/report.cpp)
 target_link_libraries(scout_sim PUBLIC scout_sim_core explore)
 
 add_executable(scout-sim src/main_sim.cpp)

@@ -2,6 +2,7 @@
 /// One simulated mission in lockstep: every firmware step the simulator publishes the ToF
 /// readings (when new), the state estimate and the clock; the STM32 node answers with the
 /// setpoint of that step, which the physics then follows for the step's duration.
+/// The loop runs over the flight's nodes (flight_nodes.hpp; docs/sim.md, "Flight nodes").
 #pragma once
 
 #include <cstdint>
