@@ -207,86 +207,116 @@ class Importer:
 
     # -- graph -----------------------------------------------------------------------------------
     def run(self):
-        a = self.args
         sg = self.sg
         ins = [int(i) for i in sg.InputsAsNumpy()]
         outs = [int(i) for i in sg.OutputsAsNumpy()]
         if len(ins) != 1:
             raise ImportError_("the model has %d inputs, expected 1 image" % len(ins))
         skip = set()
-        graph_in = ins[0]
-        if self.ttype(graph_in) == "FLOAT32":
-            cons = [k for k in range(sg.OperatorsLength()) if graph_in in sg.Operators(k).InputsAsNumpy()]
-            if len(cons) != 1 or self.opname(sg.Operators(cons[0])) != "QUANTIZE":
-                raise ImportError_("float input must feed exactly one QUANTIZE op")
-            skip.add(cons[0])
-            graph_in = int(sg.Operators(cons[0]).OutputsAsNumpy()[0])
-
-        post = None
-        for k in range(sg.OperatorsLength()):
-            if self.opname(sg.Operators(k)) == "CUSTOM:TFLite_Detection_PostProcess":
-                post = k
+        graph_in = self.graph_input(ins[0], skip)
+        post = self.find_postprocess()
         ssd = self.default_ssd()
         if post is not None:
-            op = sg.Operators(post)
-            pin = [int(i) for i in op.InputsAsNumpy()]
-            box, score = pin[0], pin[1]
-            anchors = self.data(pin[2])
-            if anchors is None:
-                raise ImportError_("TFLite_Detection_PostProcess anchors are not a constant")
-            anchors = anchors.astype(np.float64)
-            sc, zp, _ = self.quant(pin[2])
-            if sc and self.ttype(pin[2]) != "FLOAT32":
-                anchors = (anchors - zp[0]) * sc[0]
-            opts = self.custom_options(op)
-            skip.add(post)
-            ssd.update(anchors=anchors.reshape(-1, 4).tolist(), grids=[], aspects=[1.0])
-            ssd["num_classes"] = int(opts.get("num_classes", ssd["num_classes"]))
-            ssd["max_detections"] = int(opts.get("max_detections", ssd["max_detections"]))
-            ssd["score_threshold"] = float(opts.get("nms_score_threshold", ssd["score_threshold"]))
-            ssd["iou_threshold"] = float(opts.get("nms_iou_threshold", ssd["iou_threshold"]))
-            ssd["scales"] = [float(opts.get(k, d)) for k, d in
-                             (("y_scale", 10.0), ("x_scale", 10.0), ("h_scale", 5.0), ("w_scale", 5.0))]
-            if int(opts.get("max_classes_per_detection", 1)) != 1:
-                raise ImportError_("max_classes_per_detection != 1 is not supported")
-            if opts.get("use_regular_nms", False):
-                print("import_tflite: note: the model asks for regular NMS; scout does fast NMS")
+            box, score = self.outputs_from_postprocess(post, ssd, skip)
         else:
-            if len(outs) != 2:
-                raise ImportError_("expected 2 outputs (box encodings [1,N,4], class scores [1,N,C+1]) "
-                                   "or a TFLite_Detection_PostProcess op; got %d outputs" % len(outs))
-            if a.box_output is not None:
-                box = outs[a.box_output]
-            else:
-                fours = [o for o in outs if self.shape(o)[-1:] == [4]]
-                named = [o for o in fours if "box" in self.tname(o).lower()]
-                if len(fours) == 1:
-                    box = fours[0]
-                elif len(named) == 1:
-                    box = named[0]
-                elif fours:
-                    raise ImportError_("both outputs end in 4: pick the box output with --box-output")
-                else:
-                    raise ImportError_("no output of shape [1, N, 4] (box encodings)")
-            score = outs[1] if box == outs[0] else outs[0]
+            box, score = self.outputs_from_shapes(outs)
         # Float outputs behind DEQUANTIZE: take the int8 tensor.
-        for name in ("box", "score"):
-            t = box if name == "box" else score
-            if self.ttype(t) == "FLOAT32" and t in self.producer and \
-                    self.opname(sg.Operators(self.producer[t])) == "DEQUANTIZE":
-                skip.add(self.producer[t])
-                t = int(sg.Operators(self.producer[t]).InputsAsNumpy()[0])
-            if name == "box":
-                box = t
-            else:
-                score = t
+        box = self.before_dequantize(box, skip)
+        score = self.before_dequantize(score, skip)
+        bs, ss = self.check_output_shapes(box, score)
+        needed = self.needed_ops(graph_in, box, score, skip)
+        self.emit(graph_in, box, score, needed)
+        self.finish_ssd(ssd, post, graph_in, score, bs, ss)
+        self.out.ssd = ssd
+        return self.out
+
+    def graph_input(self, graph_in, skip):
+        """The int8 input: a float input must feed exactly one QUANTIZE (skipped)."""
+        sg = self.sg
+        if self.ttype(graph_in) != "FLOAT32":
+            return graph_in
+        cons = [k for k in range(sg.OperatorsLength()) if graph_in in sg.Operators(k).InputsAsNumpy()]
+        if len(cons) != 1 or self.opname(sg.Operators(cons[0])) != "QUANTIZE":
+            raise ImportError_("float input must feed exactly one QUANTIZE op")
+        skip.add(cons[0])
+        return int(sg.Operators(cons[0]).OutputsAsNumpy()[0])
+
+    def find_postprocess(self):
+        """Index of the last TFLite_Detection_PostProcess op, or None."""
+        post = None
+        for k in range(self.sg.OperatorsLength()):
+            if self.opname(self.sg.Operators(k)) == "CUSTOM:TFLite_Detection_PostProcess":
+                post = k
+        return post
+
+    def outputs_from_postprocess(self, post, ssd, skip):
+        """Box and score tensors feeding the post-processing op; its anchors and options go to ssd."""
+        op = self.sg.Operators(post)
+        pin = [int(i) for i in op.InputsAsNumpy()]
+        box, score = pin[0], pin[1]
+        anchors = self.data(pin[2])
+        if anchors is None:
+            raise ImportError_("TFLite_Detection_PostProcess anchors are not a constant")
+        anchors = anchors.astype(np.float64)
+        sc, zp, _ = self.quant(pin[2])
+        if sc and self.ttype(pin[2]) != "FLOAT32":
+            anchors = (anchors - zp[0]) * sc[0]
+        opts = self.custom_options(op)
+        skip.add(post)
+        ssd.update(anchors=anchors.reshape(-1, 4).tolist(), grids=[], aspects=[1.0])
+        ssd["num_classes"] = int(opts.get("num_classes", ssd["num_classes"]))
+        ssd["max_detections"] = int(opts.get("max_detections", ssd["max_detections"]))
+        ssd["score_threshold"] = float(opts.get("nms_score_threshold", ssd["score_threshold"]))
+        ssd["iou_threshold"] = float(opts.get("nms_iou_threshold", ssd["iou_threshold"]))
+        ssd["scales"] = [float(opts.get(k, d)) for k, d in
+                         (("y_scale", 10.0), ("x_scale", 10.0), ("h_scale", 5.0), ("w_scale", 5.0))]
+        if int(opts.get("max_classes_per_detection", 1)) != 1:
+            raise ImportError_("max_classes_per_detection != 1 is not supported")
+        if opts.get("use_regular_nms", False):
+            print("import_tflite: note: the model asks for regular NMS; scout does fast NMS")
+        return box, score
+
+    def outputs_from_shapes(self, outs):
+        """Box and score among the two graph outputs: --box-output, the one ending in 4, or 'box'."""
+        if len(outs) != 2:
+            raise ImportError_("expected 2 outputs (box encodings [1,N,4], class scores [1,N,C+1]) "
+                               "or a TFLite_Detection_PostProcess op; got %d outputs" % len(outs))
+        if self.args.box_output is not None:
+            box = outs[self.args.box_output]
+        else:
+            box = self.pick_box_output(outs)
+        score = outs[1] if box == outs[0] else outs[0]
+        return box, score
+
+    def pick_box_output(self, outs):
+        fours = [o for o in outs if self.shape(o)[-1:] == [4]]
+        named = [o for o in fours if "box" in self.tname(o).lower()]
+        if len(fours) == 1:
+            return fours[0]
+        if len(named) == 1:
+            return named[0]
+        if fours:
+            raise ImportError_("both outputs end in 4: pick the box output with --box-output")
+        raise ImportError_("no output of shape [1, N, 4] (box encodings)")
+
+    def before_dequantize(self, t, skip):
+        """The int8 tensor behind a DEQUANTIZE that makes `t` (the DEQUANTIZE skipped), else t."""
+        if self.ttype(t) == "FLOAT32" and t in self.producer and \
+                self.opname(self.sg.Operators(self.producer[t])) == "DEQUANTIZE":
+            skip.add(self.producer[t])
+            t = int(self.sg.Operators(self.producer[t]).InputsAsNumpy()[0])
+        return t
+
+    def check_output_shapes(self, box, score):
         bs, ss = self.shape(box), self.shape(score)
         if len(bs) != 3 or bs[0] != 1 or bs[2] != 4:
             raise ImportError_("box encodings %s have shape %s, expected [1, N, 4]" % (self.tname(box), bs))
         if len(ss) != 3 or ss[0] != 1 or ss[1] != bs[1] or ss[2] < 2:
             raise ImportError_("class scores %s have shape %s, expected [1, N, C+1]" % (self.tname(score), ss))
+        return bs, ss
 
-        # Ops needed for the two outputs, in file order.
+    def needed_ops(self, graph_in, box, score, skip):
+        """Ops needed for the two outputs (from the input, skipped ones left out)."""
         needed, stack = set(), [box, score]
         while stack:
             t = stack.pop()
@@ -296,7 +326,11 @@ class Importer:
             if k in needed or k in skip:
                 continue
             needed.add(k)
-            stack += [int(i) for i in sg.Operators(k).InputsAsNumpy() if i >= 0]
+            stack += [int(i) for i in self.sg.Operators(k).InputsAsNumpy() if i >= 0]
+        return needed
+
+    def emit(self, graph_in, box, score, needed):
+        """Our tensors and layers, in file order; both outputs must come from the input."""
         self.out.input = self.act(graph_in)
         for k in sorted(needed):
             self.convert(k)
@@ -306,6 +340,8 @@ class Importer:
             if t not in self.producer or self.producer[t] not in needed:
                 raise ImportError_("output %s is not computed from the input" % self.tname(t))
 
+    def finish_ssd(self, ssd, post, graph_in, score, bs, ss):
+        """Image size, class columns, logits or probabilities, and the anchors' count."""
         n = bs[1]
         in_shape = self.shape(graph_in)
         ssd["image_h"], ssd["image_w"] = in_shape[1], in_shape[2]
@@ -315,25 +351,27 @@ class Importer:
         if ssd["class_offset"] not in (0, 1):
             raise ImportError_("score columns %d do not match %d classes" % (ss[2], ssd["num_classes"]))
         last = self.producer.get(score)
-        ssd["scores_are_logits"] = not (last is not None and self.opname(sg.Operators(last)) == "LOGISTIC")
+        ssd["scores_are_logits"] = not (last is not None and self.opname(self.sg.Operators(last)) == "LOGISTIC")
         ssd["num_anchors"] = n
         if ssd.get("anchors") is None:
-            if not ssd["grids"]:
-                g, h, w = [], -(-in_shape[1] // 16), -(-in_shape[2] // 16)
-                for _ in range(a.num_layers):
-                    g.append((h, w))
-                    h, w = -(-h // 2), -(-w // 2)
-                ssd["grids"] = g
-            cnt = sum(gh * gw * (3 if (i == 0 and ssd["reduce_lowest"]) else
-                                 len(ssd["aspects"]) + (1 if ssd["interpolated"] > 0 else 0))
-                      for i, (gh, gw) in enumerate(ssd["grids"]))
-            if cnt != n:
-                raise ImportError_("the anchor generator gives %d anchors, the outputs have %d: set "
-                                   "--grids/--num-layers to the model's feature maps" % (cnt, n))
+            self.check_generated_anchors(ssd, n, in_shape)
         elif len(ssd["anchors"]) != n:
             raise ImportError_("%d anchors for %d boxes" % (len(ssd["anchors"]), n))
-        self.out.ssd = ssd
-        return self.out
+
+    def check_generated_anchors(self, ssd, n, in_shape):
+        """Without a post-processing op: grids (given or halved from input / 16) must give n anchors."""
+        if not ssd["grids"]:
+            g, h, w = [], -(-in_shape[1] // 16), -(-in_shape[2] // 16)
+            for _ in range(self.args.num_layers):
+                g.append((h, w))
+                h, w = -(-h // 2), -(-w // 2)
+            ssd["grids"] = g
+        cnt = sum(gh * gw * (3 if (i == 0 and ssd["reduce_lowest"]) else
+                             len(ssd["aspects"]) + (1 if ssd["interpolated"] > 0 else 0))
+                  for i, (gh, gw) in enumerate(ssd["grids"]))
+        if cnt != n:
+            raise ImportError_("the anchor generator gives %d anchors, the outputs have %d: set "
+                               "--grids/--num-layers to the model's feature maps" % (cnt, n))
 
     def default_ssd(self):
         a = self.args
@@ -359,68 +397,77 @@ class Importer:
         name = self.opname(op)
         ins = [int(i) for i in op.InputsAsNumpy()]
         out_t = int(op.OutputsAsNumpy()[0])
-        L = self.out.layers
+        converters = {"CONV_2D": self.conv, "DEPTHWISE_CONV_2D": self.conv, "ADD": self.add,
+                      "PAD": self.pad, "PADV2": self.pad, "RESHAPE": self.reshape,
+                      "CONCATENATION": self.concatenation, "LOGISTIC": self.logistic,
+                      "QUANTIZE": self.quantize}
         try:
-            if name in ("CONV_2D", "DEPTHWISE_CONV_2D"):
-                self.conv(op, name, ins, out_t)
-            elif name == "ADD":
-                o = options(op, tflite.AddOptions)
-                act = o.FusedActivationFunction() if o else 0
-                s1, z1 = self.scale_zp(ins[0])
-                s2, z2 = self.scale_zp(ins[1])
-                so, zo = self.scale_zp(out_t)
-                if self.shape(ins[0]) != self.shape(out_t) or self.shape(ins[1]) != self.shape(out_t):
-                    raise ImportError_("broadcasting ADD is not supported")
-                s1f, s2f, sof = np.float32(s1), np.float32(s2), np.float32(so)
-                twice = float(np.float32(2) * max(s1f, s2f))
-                m1 = quantize_multiplier(float(s1f) / twice)
-                m2 = quantize_multiplier(float(s2f) / twice)
-                mo = quantize_multiplier(twice / float(np.float32((1 << 20) * sof)))
-                a_ = self.act(ins[0]), self.act(ins[1])
-                L.append(sm.Layer("ADD", a_, self.act(out_t), act=activation_range(act, so, zo),
-                                  multipliers=[m1[0], m2[0], mo[0]], shifts=[m1[1], m2[1], mo[1]],
-                                  param0=20, name=self.tname(out_t)))
-            elif name in ("PAD", "PADV2"):
-                pads = self.data(ins[1])
-                if pads is None or pads.shape != (4, 2):
-                    raise ImportError_("paddings must be a constant [4, 2]")
-                if pads[0].any() or pads[3].any():
-                    raise ImportError_("padding of the batch or channel axis is not supported")
-                if name == "PADV2":
-                    v = self.data(ins[2])
-                    if v is None or int(v.reshape(-1)[0]) != self.scale_zp(out_t)[1]:
-                        raise ImportError_("PADV2 with a value other than the zero point")
-                p = [int(pads[1][0]), int(pads[2][0]), int(pads[1][1]), int(pads[2][1])]
-                L.append(sm.Layer("PAD", [self.act(ins[0])], self.act(out_t), pads=p, name=self.tname(out_t)))
-            elif name == "RESHAPE":
-                L.append(sm.Layer("RESHAPE", [self.act(ins[0])], self.act(out_t), name=self.tname(out_t)))
-            elif name == "CONCATENATION":
-                o = options(op, tflite.ConcatenationOptions)
-                if o.FusedActivationFunction() != 0:
-                    raise ImportError_("a fused activation on CONCATENATION is not supported")
-                axis = o.Axis()
-                rank = len(self.shape(out_t))
-                if axis < 0:
-                    axis += rank
-                L.append(sm.Layer("CONCATENATION", [self.act(i) for i in ins], self.act(out_t),
-                                  param0=axis, name=self.tname(out_t)))
-            elif name == "LOGISTIC":
-                si, zi = self.scale_zp(ins[0])
-                so, zo = self.scale_zp(out_t)
-                L.append(sm.Layer("LOGISTIC", [self.act(ins[0])], self.act(out_t),
-                                  lut=logistic_lut(si, zi, so, zo), name=self.tname(out_t)))
-            elif name == "QUANTIZE":
-                if self.ttype(ins[0]) != "INT8":
-                    raise ImportError_("QUANTIZE from %s inside the graph is not supported" % self.ttype(ins[0]))
-                si, _ = self.scale_zp(ins[0])
-                so, _ = self.scale_zp(out_t)
-                m = quantize_multiplier(float(np.float32(si)) / float(np.float32(so)))
-                L.append(sm.Layer("QUANTIZE", [self.act(ins[0])], self.act(out_t),
-                                  multipliers=[m[0]], shifts=[m[1]], name=self.tname(out_t)))
-            else:
+            if name not in converters:
                 raise ImportError_("unsupported op %s" % name)
+            converters[name](op, name, ins, out_t)
         except ImportError_ as e:
             raise ImportError_("op %d (%s, output %s): %s" % (k, name, self.tname(out_t), e))
+
+    def add(self, op, name, ins, out_t):
+        o = options(op, tflite.AddOptions)
+        act = o.FusedActivationFunction() if o else 0
+        s1, z1 = self.scale_zp(ins[0])
+        s2, z2 = self.scale_zp(ins[1])
+        so, zo = self.scale_zp(out_t)
+        if self.shape(ins[0]) != self.shape(out_t) or self.shape(ins[1]) != self.shape(out_t):
+            raise ImportError_("broadcasting ADD is not supported")
+        s1f, s2f, sof = np.float32(s1), np.float32(s2), np.float32(so)
+        twice = float(np.float32(2) * max(s1f, s2f))
+        m1 = quantize_multiplier(float(s1f) / twice)
+        m2 = quantize_multiplier(float(s2f) / twice)
+        mo = quantize_multiplier(twice / float(np.float32((1 << 20) * sof)))
+        a_ = self.act(ins[0]), self.act(ins[1])
+        self.out.layers.append(sm.Layer("ADD", a_, self.act(out_t), act=activation_range(act, so, zo),
+                                        multipliers=[m1[0], m2[0], mo[0]], shifts=[m1[1], m2[1], mo[1]],
+                                        param0=20, name=self.tname(out_t)))
+
+    def pad(self, op, name, ins, out_t):
+        pads = self.data(ins[1])
+        if pads is None or pads.shape != (4, 2):
+            raise ImportError_("paddings must be a constant [4, 2]")
+        if pads[0].any() or pads[3].any():
+            raise ImportError_("padding of the batch or channel axis is not supported")
+        if name == "PADV2":
+            v = self.data(ins[2])
+            if v is None or int(v.reshape(-1)[0]) != self.scale_zp(out_t)[1]:
+                raise ImportError_("PADV2 with a value other than the zero point")
+        p = [int(pads[1][0]), int(pads[2][0]), int(pads[1][1]), int(pads[2][1])]
+        self.out.layers.append(sm.Layer("PAD", [self.act(ins[0])], self.act(out_t), pads=p,
+                                        name=self.tname(out_t)))
+
+    def reshape(self, op, name, ins, out_t):
+        self.out.layers.append(sm.Layer("RESHAPE", [self.act(ins[0])], self.act(out_t), name=self.tname(out_t)))
+
+    def concatenation(self, op, name, ins, out_t):
+        o = options(op, tflite.ConcatenationOptions)
+        if o.FusedActivationFunction() != 0:
+            raise ImportError_("a fused activation on CONCATENATION is not supported")
+        axis = o.Axis()
+        rank = len(self.shape(out_t))
+        if axis < 0:
+            axis += rank
+        self.out.layers.append(sm.Layer("CONCATENATION", [self.act(i) for i in ins], self.act(out_t),
+                                        param0=axis, name=self.tname(out_t)))
+
+    def logistic(self, op, name, ins, out_t):
+        si, zi = self.scale_zp(ins[0])
+        so, zo = self.scale_zp(out_t)
+        self.out.layers.append(sm.Layer("LOGISTIC", [self.act(ins[0])], self.act(out_t),
+                                        lut=logistic_lut(si, zi, so, zo), name=self.tname(out_t)))
+
+    def quantize(self, op, name, ins, out_t):
+        if self.ttype(ins[0]) != "INT8":
+            raise ImportError_("QUANTIZE from %s inside the graph is not supported" % self.ttype(ins[0]))
+        si, _ = self.scale_zp(ins[0])
+        so, _ = self.scale_zp(out_t)
+        m = quantize_multiplier(float(np.float32(si)) / float(np.float32(so)))
+        self.out.layers.append(sm.Layer("QUANTIZE", [self.act(ins[0])], self.act(out_t),
+                                        multipliers=[m[0]], shifts=[m[1]], name=self.tname(out_t)))
 
     def conv(self, op, name, ins, out_t):
         dw = name == "DEPTHWISE_CONV_2D"
