@@ -107,50 +107,47 @@ def _pad4(b):
         b.append(0)
 
 
-def serialize(m):
-    """Returns the bytes of model `m` (CRC and sizes filled in)."""
-    nt, nl = len(m.tensors), len(m.layers)
+def _layer_index(m):
+    """The flat input index; sets each layer's input_index into it."""
     index = []
     for l in m.layers:
         l.input_index = len(index)
         index += l.inputs
-    tensor_off = HEADER_BYTES
-    layer_off = tensor_off + nt * TENSOR_BYTES
-    index_off = layer_off + nl * LAYER_BYTES
-    ssd_off = index_off + ((2 * len(index) + 3) // 4) * 4
-    data_off = ssd_off + SSD_BYTES
-    data = _Data(data_off)
+    return index
 
-    trecs = []
-    for t in m.tensors:
-        doff = dsize = 0
-        if t.kind == CONSTANT:
-            arr = np.ascontiguousarray(t.data, dtype=np.int8 if t.dtype == INT8 else "<i4")
-            assert list(arr.shape) == t.shape or arr.size == int(np.prod(t.shape)), t.name
-            doff = data.put(arr.tobytes())
-            dsize = arr.nbytes
-        soff = 0
-        sbits = 0
-        if t.scales:
-            soff = data.put(np.asarray(t.scales, dtype="<f4").tobytes(), 4)
-            sbits = f32_bits(t.scales[0])
-        dims = t.shape + [1] * (4 - len(t.shape))
-        trecs.append(_TENSOR.pack(t.dtype, t.kind, len(t.shape), t.quant_axis, *dims, t.zero_point,
-                                  doff, dsize, soff, len(t.scales or []), sbits, 0))
-    lrecs = []
-    for l in m.layers:
-        roff = 0
-        if l.multipliers:
-            roff = data.put(np.asarray(l.multipliers + l.shifts, dtype="<i4").tobytes(), 4)
-        p0 = l.param0
-        if l.lut is not None:
-            p0 = data.put(np.asarray(l.lut, dtype=np.int8).tobytes(), 4)
-        lrecs.append(_LAYER.pack(l.op, l.padding, len(l.inputs), l.input_index, l.output, l.weights,
-                                 l.bias, int(l.act[0]), int(l.act[1]), l.kernel[0], l.kernel[1],
-                                 l.stride[0], l.stride[1], l.dilation[0], l.dilation[1],
-                                 l.depth_multiplier, 0, *l.pads, 0, roff, len(l.multipliers), p0,
-                                 0, 0, 0, 0, 0))
-    s = m.ssd
+
+def _tensor_record(t, data):
+    doff = dsize = 0
+    if t.kind == CONSTANT:
+        arr = np.ascontiguousarray(t.data, dtype=np.int8 if t.dtype == INT8 else "<i4")
+        assert list(arr.shape) == t.shape or arr.size == int(np.prod(t.shape)), t.name
+        doff = data.put(arr.tobytes())
+        dsize = arr.nbytes
+    soff = 0
+    sbits = 0
+    if t.scales:
+        soff = data.put(np.asarray(t.scales, dtype="<f4").tobytes(), 4)
+        sbits = f32_bits(t.scales[0])
+    dims = t.shape + [1] * (4 - len(t.shape))
+    return _TENSOR.pack(t.dtype, t.kind, len(t.shape), t.quant_axis, *dims, t.zero_point,
+                        doff, dsize, soff, len(t.scales or []), sbits, 0)
+
+
+def _layer_record(l, data):
+    roff = 0
+    if l.multipliers:
+        roff = data.put(np.asarray(l.multipliers + l.shifts, dtype="<i4").tobytes(), 4)
+    p0 = l.param0
+    if l.lut is not None:
+        p0 = data.put(np.asarray(l.lut, dtype=np.int8).tobytes(), 4)
+    return _LAYER.pack(l.op, l.padding, len(l.inputs), l.input_index, l.output, l.weights,
+                       l.bias, int(l.act[0]), int(l.act[1]), l.kernel[0], l.kernel[1],
+                       l.stride[0], l.stride[1], l.dilation[0], l.dilation[1],
+                       l.depth_multiplier, 0, *l.pads, 0, roff, len(l.multipliers), p0,
+                       0, 0, 0, 0, 0)
+
+
+def _ssd_record(s, data):
     aoff = 0
     if s.get("anchors") is not None:
         a = np.asarray([[q16(v) for v in row] for row in s["anchors"]], dtype="<i4")
@@ -158,12 +155,28 @@ def serialize(m):
     aspects = [q16(a) for a in s["aspects"]] + [0] * (8 - len(s["aspects"]))
     gh = [g[0] for g in s["grids"]] + [0] * (8 - len(s["grids"]))
     gw = [g[1] for g in s["grids"]] + [0] * (8 - len(s["grids"]))
-    ssd = _SSD.pack(s["num_classes"], s["max_detections"], s["image_h"], s["image_w"],
-                    len(s["grids"]), len(s["aspects"]), int(s["reduce_lowest"]),
-                    int(s["scores_are_logits"]), s["class_offset"], 0, s["num_anchors"], aoff,
-                    *[q16(v) for v in s["scales"]], q16(s["score_threshold"]),
-                    q16(s["iou_threshold"]), q16(s["min_scale"]), q16(s["max_scale"]),
-                    q16(s["interpolated"]), q16(1.0), q16(1.0), *aspects, *gh, *gw, 0, 0, 0)
+    return _SSD.pack(s["num_classes"], s["max_detections"], s["image_h"], s["image_w"],
+                     len(s["grids"]), len(s["aspects"]), int(s["reduce_lowest"]),
+                     int(s["scores_are_logits"]), s["class_offset"], 0, s["num_anchors"], aoff,
+                     *[q16(v) for v in s["scales"]], q16(s["score_threshold"]),
+                     q16(s["iou_threshold"]), q16(s["min_scale"]), q16(s["max_scale"]),
+                     q16(s["interpolated"]), q16(1.0), q16(1.0), *aspects, *gh, *gw, 0, 0, 0)
+
+
+def serialize(m):
+    """Returns the bytes of model `m` (CRC and sizes filled in)."""
+    nt, nl = len(m.tensors), len(m.layers)
+    index = _layer_index(m)
+    tensor_off = HEADER_BYTES
+    layer_off = tensor_off + nt * TENSOR_BYTES
+    index_off = layer_off + nl * LAYER_BYTES
+    ssd_off = index_off + ((2 * len(index) + 3) // 4) * 4
+    data_off = ssd_off + SSD_BYTES
+    data = _Data(data_off)
+    # The data section in this order: tensors' data and scales, layers' tables, anchors.
+    trecs = [_tensor_record(t, data) for t in m.tensors]
+    lrecs = [_layer_record(l, data) for l in m.layers]
+    ssd = _ssd_record(m.ssd, data)
     body = bytearray()
     for r in trecs + lrecs:
         body += r
