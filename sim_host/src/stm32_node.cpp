@@ -2,15 +2,73 @@
 
 #include <cstring>
 
+#include "scout_lcm/link_bytes_t.hpp"
 #include "sim/bus.hpp"
 
 namespace sim {
 
 Stm32Node::Stm32Node(lcm::LCM &lcm) : lcm_(lcm), buf_(128) {
+  reset_targets();
   subs_.push_back(bus_subscribe<Stm32Node, &Stm32Node::on_mission>(lcm_, kChanMission, this));
   subs_.push_back(bus_subscribe<Stm32Node, &Stm32Node::on_tof>(lcm_, kChanTof, this));
   subs_.push_back(bus_subscribe<Stm32Node, &Stm32Node::on_state>(lcm_, kChanState, this));
   subs_.push_back(bus_subscribe<Stm32Node, &Stm32Node::on_clock>(lcm_, kChanClock, this));
+  subs_.push_back(bus_subscribe<Stm32Node, &Stm32Node::on_link>(lcm_, kChanLink, this));
+}
+
+void Stm32Node::reset_targets() {
+  target_map_config_t cfg;
+  target_map_config_default(&cfg);
+  target_map_init(&map_, &cfg);
+  target_link_init(&link_);
+  link_chunks_ = link_bytes_ = link_bad_chunks_ = 0;
+}
+
+std::vector<target_map_target_t> Stm32Node::targets() const {
+  std::vector<target_map_target_t> out;
+  for (uint32_t i = 0; i < target_map_count(&map_); ++i)
+    out.push_back(*target_map_get(&map_, i));
+  return out;
+}
+
+Stm32LinkStats Stm32Node::link_stats() const {
+  Stm32LinkStats s;
+  s.chunks = link_chunks_;
+  s.bytes = link_bytes_;
+  s.bad_chunks = link_bad_chunks_;
+  const link_decoder_stats_t &d = link_.decoder.stats;
+  s.frames_ok = d.frames_ok;
+  s.bad_checksum = d.bad_checksum;
+  s.bad_length = d.bad_length;
+  s.bad_header = d.bad_header;
+  s.garbage_bytes = d.garbage_bytes;
+  const target_link_counters_t &p = link_.counters;
+  s.decode_errors = p.decode_errors;
+  s.ignored = p.ignored;
+  s.detections = p.detections;
+  s.heartbeats = p.statuses;
+  s.gap8_reboots = p.gap8_reboots;
+  const target_map_counters_t &m = map_.counters;
+  s.boxes = m.boxes;
+  s.boxes_mapped = m.created + m.merged;
+  s.boxes_rejected = m.bad_box + m.low_score + m.no_pose + m.no_range;
+  s.map_full = m.map_full;
+  s.tof_used = m.tof_used;
+  s.clock_valid = map_.clock.valid;
+  s.clock_offset_ms = static_cast<int32_t>(map_.clock.offset_ms);
+  return s;
+}
+
+void Stm32Node::on_link(const void *data, int size) {
+  scout_lcm::link_bytes_t m;
+  if (m.decode(data, 0, size) < 0 || m.size < 0 || static_cast<size_t>(m.size) != m.data.size()) {
+    ++link_bad_chunks_;
+    return;
+  }
+  ++link_chunks_;
+  link_bytes_ += m.data.size();
+  // time_ms is when the last byte reached the STM32, on the mission clock the steps run on.
+  target_link_feed(&link_, &map_, m.data.data(), m.data.size(), static_cast<uint32_t>(m.time_ms));
 }
 
 Stm32Node::~Stm32Node() {
@@ -59,6 +117,7 @@ void Stm32Node::on_mission(const void *data, int size) {
       explore_init(&ex_, &cfg);
       explore_start(&ex_);
       running_ = true;
+      reset_targets();
     }
     mission_id_ = m.mission_id;
     finished_ = flew_ = have_tof_ = false;
@@ -105,6 +164,7 @@ void Stm32Node::on_clock(const void *data, int size) {
   in.state.vy = state_.vy;
   in.battery_v = state_.battery_v;
   in.time_ms = static_cast<uint32_t>(clk.time_ms);
+  target_map_push_pose(&map_, in.time_ms, &in.state, &in.tof[EXPLORE_TOF_FRONT]);
   const explore_output_t out = explore_step(&ex_, &in);
   ++steps_;
   if (out.motors_on)

@@ -21,6 +21,11 @@ target_compile_definitions(sim_flight PRIVATE SCOUT_ROOMS_DIR="${rooms}"
                                               SCOUT_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
 set_tests_properties(sim_flight PROPERTIES LABELS "unit;host;sim")
 
+# The STM32 node's end of the GAP8 link (link_bytes_t over memq -> decoder -> target map).
+scout_add_unit_test(sim_stm32_link SOURCES test_stm32_link.cpp LIBS scout_sim PLATFORMS host
+                    TIMEOUT 60)
+set_tests_properties(sim_stm32_link PROPERTIES LABELS "unit;host;sim")
+
 set(sim $<TARGET_FILE:scout-sim>)
 set(node $<TARGET_FILE:scout-stm32-node>)
 set(out ${CMAKE_CURRENT_BINARY_DIR}/out)

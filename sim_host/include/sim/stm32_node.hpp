@@ -1,7 +1,10 @@
 /// @file stm32_node.hpp
-/// The STM32 firmware as an LCM node: it sees only LCM messages (mission, ToF, state, clock),
-/// runs the exploration library unchanged (explore_step once per clock message) and publishes
-/// the setpoint of the same step. Used in-process over memq:// and by scout-stm32-node.
+/// The STM32 firmware as an LCM node: it sees only LCM messages (mission, ToF, state, clock,
+/// GAP8 link bytes), runs the exploration library unchanged (explore_step once per clock message)
+/// and publishes the setpoint of the same step. The GAP8's UART bytes (link_bytes_t on
+/// kChanLink) go through the firmware's own decoder and packet dispatch (target_link) into the
+/// target map, which is fed the pose of every step. Used in-process over memq:// and by
+/// scout-stm32-node.
 #pragma once
 
 #include <cstdint>
@@ -10,6 +13,8 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "explore/target_link.h"
+#include "explore/target_map.h"
 #include "sim/explore_api.hpp"
 #include "scout_lcm/mission_t.hpp"
 #include "scout_lcm/setpoint_t.hpp"
@@ -18,6 +23,30 @@
 #include "scout_lcm/tof_t.hpp"
 
 namespace sim {
+
+/// The GAP8 -> STM32 link as the firmware saw it (for summary.json).
+struct Stm32LinkStats {
+  uint64_t chunks = 0;          ///< link_bytes_t messages received
+  uint64_t bytes = 0;           ///< UART bytes fed to the decoder
+  uint64_t bad_chunks = 0;      ///< link_bytes_t messages that did not decode (LCM level)
+  uint32_t frames_ok = 0;       ///< UART frames with a good checksum
+  uint32_t bad_checksum = 0;    ///< frames dropped: checksum mismatch
+  uint32_t bad_length = 0;      ///< frames dropped: length byte 1 or > 100
+  uint32_t bad_header = 0;      ///< frames dropped: reserved header bit set
+  uint32_t garbage_bytes = 0;   ///< bytes skipped while looking for a start byte
+  uint32_t decode_errors = 0;   ///< APP messages that failed to decode (length, range, version)
+  uint32_t ignored = 0;         ///< packets that are not detections or heartbeats
+  uint32_t detections = 0;      ///< detection messages accepted
+  uint32_t heartbeats = 0;      ///< detector status messages accepted
+  uint32_t gap8_reboots = 0;    ///< heartbeats whose uptime went backwards
+  uint32_t boxes = 0;           ///< boxes offered to the target map
+  uint32_t boxes_mapped = 0;    ///< boxes that created or updated a target
+  uint32_t boxes_rejected = 0;  ///< bad box, low score, no pose at capture time, no range
+  uint32_t map_full = 0;        ///< new objects rejected for lack of a free slot
+  uint32_t tof_used = 0;        ///< boxes whose range used the front ToF
+  bool clock_valid = false;     ///< a GAP8 clock offset is known
+  int32_t clock_offset_ms = 0;  ///< STM32 (mission) time - GAP8 time, ms
+};
 
 class Stm32Node {
  public:
@@ -39,11 +68,21 @@ class Stm32Node {
   /// Last error (bad mission configuration); empty when none.
   const std::string &error() const { return error_; }
 
+  /// Objects mapped from the GAP8's detections this mission, in order of creation (class 1
+  /// bottle, 2 tin can; x, y in the world frame, m; sightings; last seen, mission ms).
+  std::vector<target_map_target_t> targets() const;
+  /// Link and target-map counters of this mission.
+  Stm32LinkStats link_stats() const;
+  /// The firmware's own state, for tests.
+  const target_map_t &target_map() const { return map_; }
+
  private:
   void on_mission(const void *data, int size);
   void on_tof(const void *data, int size);
   void on_state(const void *data, int size);
   void on_clock(const void *data, int size);
+  void on_link(const void *data, int size);
+  void reset_targets();
   void send(const scout_lcm::setpoint_t &sp);
 
   lcm::LCM &lcm_;
@@ -58,6 +97,9 @@ class Stm32Node {
   uint64_t published_ = 0;
   std::string error_;
   std::vector<uint8_t> buf_;
+  target_map_t map_{};
+  target_link_t link_{};
+  uint64_t link_chunks_ = 0, link_bytes_ = 0, link_bad_chunks_ = 0;
 };
 
 }  // namespace sim
