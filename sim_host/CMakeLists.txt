@@ -51,6 +51,10 @@ target_include_directories(scout_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(scout_sim_core PUBLIC box2d::box2d nlohmann_json::nlohmann_json scout_lcm
                                             scout_opencv Threads::Threads)
 
+# The GAP8 node (gap8_accel's nn_detector on the host engine) and the GAP8 timing model.
+add_library(scout_sim_gap8 STATIC src/gap8_node.cpp src/gap8_timing.cpp)
+target_link_libraries(scout_sim_gap8 PUBLIC scout_sim_core nn_app nn_port_host)
+
 if(NOT TARGET explore)
   message(WARNING "sim_host: the exploration library (target explore) is missing; "
                   "only the simulator models are built")

@@ -11,6 +11,44 @@ foreach(t room models)
   set_tests_properties(sim_${t} PROPERTIES LABELS "unit;host;sim")
 endforeach()
 
+# The GAP8 node and its timing model. The node is compared with scout-nn on the committed tiny
+# SSD and, where build/venv can import it (tflite, flatbuffers: no TensorFlow), on the 240x320
+# models/ssd_050.tflite, imported at build time.
+if(TARGET scout_sim_gap8)
+  scout_add_unit_test(sim_gap8_timing SOURCES test_gap8_timing.cpp LIBS scout_sim_gap8
+                      PLATFORMS host TIMEOUT 60)
+  set_tests_properties(sim_gap8_timing PROPERTIES LABELS "unit;host;sim")
+  scout_add_unit_test(sim_gap8_node SOURCES test_gap8_node.cpp LIBS scout_sim_gap8
+                      PLATFORMS host TIMEOUT 300)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/out)
+  target_compile_definitions(sim_gap8_node PRIVATE SCOUT_NN_BIN="$<TARGET_FILE:scout-nn>"
+                             SCOUT_MODELS_DIR="${SCOUT_ROOT}/models" SCOUT_ROOMS_DIR="${rooms}"
+                             SCOUT_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
+  add_dependencies(sim_gap8_node scout-nn)
+  set_tests_properties(sim_gap8_node PROPERTIES LABELS "unit;host;sim")
+  set(gap8_venv ${SCOUT_ROOT}/build/venv/bin/python)
+  if(EXISTS ${gap8_venv})
+    execute_process(COMMAND ${gap8_venv} -c "import tflite, flatbuffers, numpy"
+                    RESULT_VARIABLE gap8_import_missing OUTPUT_QUIET ERROR_QUIET)
+    if(gap8_import_missing EQUAL 0)
+      set(ssd050_bin ${CMAKE_CURRENT_BINARY_DIR}/ssd_050.bin)
+      add_custom_command(OUTPUT ${ssd050_bin}
+                         COMMAND ${gap8_venv} ${SCOUT_ROOT}/tools/nn/import_tflite.py
+                                 ${SCOUT_ROOT}/models/ssd_050.tflite -o ${ssd050_bin}
+                         DEPENDS ${SCOUT_ROOT}/models/ssd_050.tflite
+                                 ${SCOUT_ROOT}/tools/nn/import_tflite.py
+                         COMMENT "import_tflite: models/ssd_050.tflite for sim_gap8_node" VERBATIM)
+      add_custom_target(sim_gap8_ssd050 DEPENDS ${ssd050_bin})
+      add_dependencies(sim_gap8_node sim_gap8_ssd050)
+      target_compile_definitions(sim_gap8_node PRIVATE SCOUT_SSD050_BIN="${ssd050_bin}")
+    endif()
+  endif()
+  if(NOT DEFINED ssd050_bin)
+    message(STATUS "sim: build/venv cannot import models/ssd_050.tflite: sim_gap8_node runs "
+                   "on the tiny SSD only")
+  endif()
+endif()
+
 if(NOT TARGET scout-sim)
   return()
 endif()
