@@ -305,7 +305,178 @@ def qparams(det):
     return np.asarray(q["scales"], dtype=np.float32), np.asarray(q["zero_points"])
 
 
+class DumpOp:
+    """One operator of a model being dumped: its tensors' values and quantization, and the writer."""
+
+    def __init__(self, tflite, interp, details, w, op, name, index):
+        self.tflite, self.interp, self.details, self.w = tflite, interp, details, w
+        self.op, self.name = op, name
+        self.ins = [op.Inputs(j) for j in range(op.InputsLength())]
+        self.outs = [op.Outputs(j) for j in range(op.OutputsLength())]
+        self.tag = "%s_op%d" % (w.case, index)
+
+    def g(self, t):
+        return self.interp.get_tensor(t)
+
+    def q(self, t):
+        return qparams(self.details[t])
+
+
+def dump_conv(d):
+    tflite, w, tag, ins, outs = d.tflite, d.w, d.tag, d.ins, d.outs
+    dw = d.name == "DEPTHWISE_CONV_2D"
+    opt = op_options(tflite, d.op, tflite.DepthwiseConv2DOptions if dw else
+                     tflite.Conv2DOptions)
+    x, f, o = d.g(ins[0]), d.g(ins[1]), d.g(outs[0])
+    bias = d.g(ins[2]) if len(ins) > 2 and ins[2] >= 0 else None
+    s_in, z_in = d.q(ins[0])
+    s_f, _ = d.q(ins[1])
+    s_out, z_out = d.q(outs[0])
+    cout = f.shape[3] if dw else f.shape[0]
+    if len(s_f) == 1:
+        s_f = np.repeat(s_f, cout)
+    mult, shift = zip(*[quantize_multiplier(float(s_in[0]) * float(sf) / float(s_out[0]))
+                        for sf in s_f])
+    same = opt.Padding() == tflite.Padding.SAME
+    sh, sw = opt.StrideH(), opt.StrideW()
+    dh, dwf = opt.DilationHFactor(), opt.DilationWFactor()
+    oh, pt = padding_out_and_before(same, x.shape[1], f.shape[1], sh, dh)
+    ow, pl = padding_out_and_before(same, x.shape[2], f.shape[2], sw, dwf)
+    assert (oh, ow) == tuple(o.shape[1:3]), (oh, ow, o.shape)
+    act = opt.FusedActivationFunction()
+    lo, hi = activation_range(act, s_out[0], int(z_out[0]))
+    w.emit(c_array("int8_t", tag + "_in", ints(x)))
+    w.emit(c_array("int8_t", tag + "_filter", ints(f)))
+    w.emit(c_array("int32_t", tag + "_bias", ints(bias if bias is not None else [])))
+    w.emit(c_array("int32_t", tag + "_mult", ints(mult), 8))
+    w.emit(c_array("int32_t", tag + "_shift", ints(shift)))
+    w.emit(c_array("float", tag + "_fscale", floats(s_f), 6))
+    w.emit(c_array("int8_t", tag + "_out", ints(o)))
+    w.records["conv"].append(
+        "{\"%s\", %d, %s, %s, %s, %d, %d, %d, %d, %d, %d, %d, %d, %d, %d, %d, %d, %s, %s, "
+        "%s_in, %s_filter, %s, %s_mult, %s_shift, %s_fscale, %s_out}" % (
+            tag, 1 if dw else 0, dims4(x.shape), dims4(f.shape), dims4(o.shape),
+            0 if same else 1, sh, sw, dh, dwf, pt, pl, int(z_in[0]), int(z_out[0]), act,
+            lo, hi, hexf(s_in[0]), hexf(s_out[0]), tag, tag,
+            (tag + "_bias") if bias is not None else "NULL", tag, tag, tag, tag))
+
+
+def dump_add(d):
+    w, tag, ins, outs = d.w, d.tag, d.ins, d.outs
+    opt = op_options(d.tflite, d.op, d.tflite.AddOptions)
+    a, b, o = d.g(ins[0]), d.g(ins[1]), d.g(outs[0])
+    assert a.shape == b.shape == o.shape, "broadcast ADD not generated"
+    (s1,), (z1,) = d.q(ins[0])
+    (s2,), (z2,) = d.q(ins[1])
+    (so,), (zo,) = d.q(outs[0])
+    act = opt.FusedActivationFunction()
+    lo, hi = activation_range(act, so, int(zo))
+    tm = 2.0 * max(float(s1), float(s2))
+    m1 = quantize_multiplier(float(s1) / tm)
+    m2 = quantize_multiplier(float(s2) / tm)
+    mo = quantize_multiplier(tm / ((1 << 20) * float(so)))
+    w.emit(c_array("int8_t", tag + "_a", ints(a)))
+    w.emit(c_array("int8_t", tag + "_b", ints(b)))
+    w.emit(c_array("int8_t", tag + "_out", ints(o)))
+    w.records["add"].append(
+        "{\"%s\", %d, %d, %d, %d, %s, %s, %s, %d, %d, %d, {%d, %d}, {%d, %d}, {%d, %d}, "
+        "%s_a, %s_b, %s_out}" % (
+            tag, a.size, int(z1), int(z2), int(zo), hexf(s1), hexf(s2), hexf(so), act, lo,
+            hi, m1[0], m1[1], m2[0], m2[1], mo[0], mo[1], tag, tag, tag))
+
+
+def dump_pad(d):
+    w, tag, ins, outs = d.w, d.tag, d.ins, d.outs
+    x, pads, o = d.g(ins[0]), d.g(ins[1]), d.g(outs[0])
+    _, (zo,) = d.q(outs[0])
+    value = int(d.g(ins[2]).reshape(-1)[0]) if d.name == "PADV2" else int(zo)
+    r = 4 - x.shape.__len__()
+    before = [0] * r + [int(p[0]) for p in pads]
+    after = [0] * r + [int(p[1]) for p in pads]
+    w.emit(c_array("int8_t", tag + "_in", ints(x)))
+    w.emit(c_array("int8_t", tag + "_out", ints(o)))
+    w.records["pad"].append(
+        "{\"%s\", %s, %s, {%s}, {%s}, %d, %s_in, %s_out}" % (
+            tag, dims4(x.shape), dims4(o.shape), ", ".join(map(str, before)),
+            ", ".join(map(str, after)), value, tag, tag))
+
+
+def dump_concat(d):
+    w, tag, ins, outs = d.w, d.tag, d.ins, d.outs
+    opt = op_options(d.tflite, d.op, d.tflite.ConcatenationOptions)
+    o = d.g(outs[0])
+    axis = opt.Axis()
+    if axis < 0:
+        axis += len(o.shape)
+    axis += 4 - len(o.shape)
+    (so,), (zo,) = d.q(outs[0])
+    dims, ptrs, rq = [], [], []
+    for j, t in enumerate(ins):
+        x = d.g(t)
+        (si,), (zi,) = d.q(t)
+        w.emit(c_array("int8_t", "%s_in%d" % (tag, j), ints(x)))
+        dims.append(dims4(x.shape))
+        ptrs.append("%s_in%d" % (tag, j))
+        m = quantize_multiplier(float(si) / float(so))
+        same = int(si == so and zi == zo)
+        rq.append("{%d, %d, %d, %d, %d}" % (same, int(zi), int(zo), m[0], m[1]))
+    w.emit("static const nn_dims_t %s_dims[] = {%s};\n" % (tag, ", ".join(dims)))
+    w.emit("static const int8_t *const %s_ins[] = {%s};\n" % (tag, ", ".join(ptrs)))
+    w.emit("static const golden_requant_t %s_rq[] = {%s};\n" % (tag, ", ".join(rq)))
+    w.emit(c_array("int8_t", tag + "_out", ints(o)))
+    w.records["concat"].append("{\"%s\", %d, %d, %s_dims, %s_ins, %s_rq, %s, %s_out}" % (
+        tag, axis, len(ins), tag, tag, tag, dims4(o.shape), tag))
+
+
+def dump_logistic(d):
+    w, tag, ins, outs = d.w, d.tag, d.ins, d.outs
+    x, o = d.g(ins[0]), d.g(outs[0])
+    (si,), (zi,) = d.q(ins[0])
+    (so,), (zo,) = d.q(outs[0])
+    lut = logistic_lut(si, int(zi), so, int(zo))
+    w.emit(c_array("int8_t", tag + "_lut", ints(lut)))
+    w.emit(c_array("int8_t", tag + "_in", ints(x)))
+    w.emit(c_array("int8_t", tag + "_out", ints(o)))
+    w.records["logistic"].append(
+        "{\"%s\", %d, %s, %d, %s, %d, %s_lut, %s_in, %s_out}" % (
+            tag, x.size, hexf(si), int(zi), hexf(so), int(zo), tag, tag, tag))
+
+
+def dump_quantize(d):
+    w, tag, ins, outs = d.w, d.tag, d.ins, d.outs
+    x, o = d.g(ins[0]), d.g(outs[0])
+    (so,), (zo,) = d.q(outs[0])
+    if x.dtype == np.float32:
+        kind, si, zi, m = 2, np.float32(0), 0, (0, 0)
+        w.emit(c_array("float", tag + "_in", floats(x), 6))
+    else:
+        (si,), (zi,) = d.q(ins[0])
+        kind = 1 if x.dtype == np.uint8 else 0
+        m = quantize_multiplier(float(si) / float(so))
+        w.emit(c_array("uint8_t" if kind == 1 else "int8_t", tag + "_in", ints(x)))
+    w.emit(c_array("int8_t", tag + "_out", ints(o)))
+    w.records["quantize"].append(
+        "{\"%s\", %d, %d, %s, %d, %s, %d, %d, %d, %s_in, %s_out}" % (
+            tag, kind, x.size, hexf(si), int(zi), hexf(so), int(zo), m[0], m[1], tag, tag))
+
+
+def dump_dequantize(d):
+    w, tag = d.w, d.tag
+    x, o = d.g(d.ins[0]), d.g(d.outs[0])
+    (si,), (zi,) = d.q(d.ins[0])
+    w.emit(c_array("int8_t", tag + "_in", ints(x)))
+    w.emit(c_array("float", tag + "_out", floats(o), 6))
+    w.records["dequantize"].append("{\"%s\", %d, %s, %d, %s_in, %s_out}" % (
+        tag, x.size, hexf(si), int(zi), tag, tag))
+
+
+DUMPERS = {"CONV_2D": dump_conv, "DEPTHWISE_CONV_2D": dump_conv, "ADD": dump_add, "PAD": dump_pad,
+           "PADV2": dump_pad, "CONCATENATION": dump_concat, "LOGISTIC": dump_logistic,
+           "QUANTIZE": dump_quantize, "DEQUANTIZE": dump_dequantize}
+
+
 def dump_model(tflite, interp, buf, w):
+    """Every op of DUMPERS in the model: inputs, parameters and outputs into w (others skipped)."""
     model = tflite.Model.GetRootAsModel(buf, 0)
     sg = model.Subgraphs(0)
     details = {d["index"]: d for d in interp.get_tensor_details()}
@@ -316,137 +487,8 @@ def dump_model(tflite, interp, buf, w):
         oc = model.OperatorCodes(op.OpcodeIndex())
         code = max(oc.BuiltinCode(), oc.DeprecatedBuiltinCode())
         name = names.get(code, str(code))
-        ins = [op.Inputs(j) for j in range(op.InputsLength())]
-        outs = [op.Outputs(j) for j in range(op.OutputsLength())]
-        tag = "%s_op%d" % (w.case, i)
-        g = lambda t: interp.get_tensor(t)  # noqa: E731
-        if name in ("CONV_2D", "DEPTHWISE_CONV_2D"):
-            dw = name == "DEPTHWISE_CONV_2D"
-            opt = op_options(tflite, op, tflite.DepthwiseConv2DOptions if dw else
-                             tflite.Conv2DOptions)
-            x, f, o = g(ins[0]), g(ins[1]), g(outs[0])
-            bias = g(ins[2]) if len(ins) > 2 and ins[2] >= 0 else None
-            s_in, z_in = qparams(details[ins[0]])
-            s_f, _ = qparams(details[ins[1]])
-            s_out, z_out = qparams(details[outs[0]])
-            cout = f.shape[3] if dw else f.shape[0]
-            if len(s_f) == 1:
-                s_f = np.repeat(s_f, cout)
-            mult, shift = zip(*[quantize_multiplier(float(s_in[0]) * float(sf) / float(s_out[0]))
-                                for sf in s_f])
-            same = opt.Padding() == tflite.Padding.SAME
-            sh, sw = opt.StrideH(), opt.StrideW()
-            dh, dwf = opt.DilationHFactor(), opt.DilationWFactor()
-            oh, pt = padding_out_and_before(same, x.shape[1], f.shape[1], sh, dh)
-            ow, pl = padding_out_and_before(same, x.shape[2], f.shape[2], sw, dwf)
-            assert (oh, ow) == tuple(o.shape[1:3]), (oh, ow, o.shape)
-            act = opt.FusedActivationFunction()
-            lo, hi = activation_range(act, s_out[0], int(z_out[0]))
-            w.emit(c_array("int8_t", tag + "_in", ints(x)))
-            w.emit(c_array("int8_t", tag + "_filter", ints(f)))
-            w.emit(c_array("int32_t", tag + "_bias", ints(bias if bias is not None else [])))
-            w.emit(c_array("int32_t", tag + "_mult", ints(mult), 8))
-            w.emit(c_array("int32_t", tag + "_shift", ints(shift)))
-            w.emit(c_array("float", tag + "_fscale", floats(s_f), 6))
-            w.emit(c_array("int8_t", tag + "_out", ints(o)))
-            w.records["conv"].append(
-                "{\"%s\", %d, %s, %s, %s, %d, %d, %d, %d, %d, %d, %d, %d, %d, %d, %d, %d, %s, %s, "
-                "%s_in, %s_filter, %s, %s_mult, %s_shift, %s_fscale, %s_out}" % (
-                    tag, 1 if dw else 0, dims4(x.shape), dims4(f.shape), dims4(o.shape),
-                    0 if same else 1, sh, sw, dh, dwf, pt, pl, int(z_in[0]), int(z_out[0]), act,
-                    lo, hi, hexf(s_in[0]), hexf(s_out[0]), tag, tag,
-                    (tag + "_bias") if bias is not None else "NULL", tag, tag, tag, tag))
-        elif name == "ADD":
-            opt = op_options(tflite, op, tflite.AddOptions)
-            a, b, o = g(ins[0]), g(ins[1]), g(outs[0])
-            assert a.shape == b.shape == o.shape, "broadcast ADD not generated"
-            (s1,), (z1,) = qparams(details[ins[0]])
-            (s2,), (z2,) = qparams(details[ins[1]])
-            (so,), (zo,) = qparams(details[outs[0]])
-            act = opt.FusedActivationFunction()
-            lo, hi = activation_range(act, so, int(zo))
-            tm = 2.0 * max(float(s1), float(s2))
-            m1 = quantize_multiplier(float(s1) / tm)
-            m2 = quantize_multiplier(float(s2) / tm)
-            mo = quantize_multiplier(tm / ((1 << 20) * float(so)))
-            w.emit(c_array("int8_t", tag + "_a", ints(a)))
-            w.emit(c_array("int8_t", tag + "_b", ints(b)))
-            w.emit(c_array("int8_t", tag + "_out", ints(o)))
-            w.records["add"].append(
-                "{\"%s\", %d, %d, %d, %d, %s, %s, %s, %d, %d, %d, {%d, %d}, {%d, %d}, {%d, %d}, "
-                "%s_a, %s_b, %s_out}" % (
-                    tag, a.size, int(z1), int(z2), int(zo), hexf(s1), hexf(s2), hexf(so), act, lo,
-                    hi, m1[0], m1[1], m2[0], m2[1], mo[0], mo[1], tag, tag, tag))
-        elif name in ("PAD", "PADV2"):
-            x, pads, o = g(ins[0]), g(ins[1]), g(outs[0])
-            _, (zo,) = qparams(details[outs[0]])
-            value = int(g(ins[2]).reshape(-1)[0]) if name == "PADV2" else int(zo)
-            r = 4 - x.shape.__len__()
-            before = [0] * r + [int(p[0]) for p in pads]
-            after = [0] * r + [int(p[1]) for p in pads]
-            w.emit(c_array("int8_t", tag + "_in", ints(x)))
-            w.emit(c_array("int8_t", tag + "_out", ints(o)))
-            w.records["pad"].append(
-                "{\"%s\", %s, %s, {%s}, {%s}, %d, %s_in, %s_out}" % (
-                    tag, dims4(x.shape), dims4(o.shape), ", ".join(map(str, before)),
-                    ", ".join(map(str, after)), value, tag, tag))
-        elif name == "CONCATENATION":
-            opt = op_options(tflite, op, tflite.ConcatenationOptions)
-            o = g(outs[0])
-            axis = opt.Axis()
-            if axis < 0:
-                axis += len(o.shape)
-            axis += 4 - len(o.shape)
-            (so,), (zo,) = qparams(details[outs[0]])
-            dims, ptrs, rq = [], [], []
-            for j, t in enumerate(ins):
-                x = g(t)
-                (si,), (zi,) = qparams(details[t])
-                w.emit(c_array("int8_t", "%s_in%d" % (tag, j), ints(x)))
-                dims.append(dims4(x.shape))
-                ptrs.append("%s_in%d" % (tag, j))
-                m = quantize_multiplier(float(si) / float(so))
-                same = int(si == so and zi == zo)
-                rq.append("{%d, %d, %d, %d, %d}" % (same, int(zi), int(zo), m[0], m[1]))
-            w.emit("static const nn_dims_t %s_dims[] = {%s};\n" % (tag, ", ".join(dims)))
-            w.emit("static const int8_t *const %s_ins[] = {%s};\n" % (tag, ", ".join(ptrs)))
-            w.emit("static const golden_requant_t %s_rq[] = {%s};\n" % (tag, ", ".join(rq)))
-            w.emit(c_array("int8_t", tag + "_out", ints(o)))
-            w.records["concat"].append("{\"%s\", %d, %d, %s_dims, %s_ins, %s_rq, %s, %s_out}" % (
-                tag, axis, len(ins), tag, tag, tag, dims4(o.shape), tag))
-        elif name == "LOGISTIC":
-            x, o = g(ins[0]), g(outs[0])
-            (si,), (zi,) = qparams(details[ins[0]])
-            (so,), (zo,) = qparams(details[outs[0]])
-            lut = logistic_lut(si, int(zi), so, int(zo))
-            w.emit(c_array("int8_t", tag + "_lut", ints(lut)))
-            w.emit(c_array("int8_t", tag + "_in", ints(x)))
-            w.emit(c_array("int8_t", tag + "_out", ints(o)))
-            w.records["logistic"].append(
-                "{\"%s\", %d, %s, %d, %s, %d, %s_lut, %s_in, %s_out}" % (
-                    tag, x.size, hexf(si), int(zi), hexf(so), int(zo), tag, tag, tag))
-        elif name == "QUANTIZE":
-            x, o = g(ins[0]), g(outs[0])
-            (so,), (zo,) = qparams(details[outs[0]])
-            if x.dtype == np.float32:
-                kind, si, zi, m = 2, np.float32(0), 0, (0, 0)
-                w.emit(c_array("float", tag + "_in", floats(x), 6))
-            else:
-                (si,), (zi,) = qparams(details[ins[0]])
-                kind = 1 if x.dtype == np.uint8 else 0
-                m = quantize_multiplier(float(si) / float(so))
-                w.emit(c_array("uint8_t" if kind == 1 else "int8_t", tag + "_in", ints(x)))
-            w.emit(c_array("int8_t", tag + "_out", ints(o)))
-            w.records["quantize"].append(
-                "{\"%s\", %d, %d, %s, %d, %s, %d, %d, %d, %s_in, %s_out}" % (
-                    tag, kind, x.size, hexf(si), int(zi), hexf(so), int(zo), m[0], m[1], tag, tag))
-        elif name == "DEQUANTIZE":
-            x, o = g(ins[0]), g(outs[0])
-            (si,), (zi,) = qparams(details[ins[0]])
-            w.emit(c_array("int8_t", tag + "_in", ints(x)))
-            w.emit(c_array("float", tag + "_out", floats(o), 6))
-            w.records["dequantize"].append("{\"%s\", %d, %s, %d, %s_in, %s_out}" % (
-                tag, x.size, hexf(si), int(zi), tag, tag))
+        if name in DUMPERS:
+            DUMPERS[name](DumpOp(tflite, interp, details, w, op, name, i))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -454,28 +496,35 @@ def dump_model(tflite, interp, buf, w):
 # only emits this custom op from the OD API export graph); the int8 box and score bytes are
 # dequantized in float32 as the op's own int8 path does, the anchors are float.
 
-def postprocess_model(tflite, anchors, num_classes, opts):
-    import flatbuffers
+def _fb_ivec(b, start, vals):
+    start(b, len(vals))
+    for v in reversed(vals):
+        b.PrependInt32(v)
+    return b.EndVector()
+
+
+def _fb_offsets(b, start, offsets):
+    """A vector of tables (offsets in file order)."""
+    start(b, len(offsets))
+    for t in reversed(offsets):
+        b.PrependUOffsetTRelative(t)
+    return b.EndVector()
+
+
+def _fb_tensor(tflite, b, name, shape, ttype, buf):
+    nm = b.CreateString(name)
+    sh = _fb_ivec(b, tflite.TensorStartShapeVector, shape)
+    tflite.TensorStart(b)
+    tflite.TensorAddShape(b, sh)
+    tflite.TensorAddType(b, ttype)
+    tflite.TensorAddBuffer(b, buf)
+    tflite.TensorAddName(b, nm)
+    return tflite.TensorEnd(b)
+
+
+def _pp_custom_options(num_classes, opts):
+    """The op's flexbuffer options (fast NMS, one class per detection, the OD API box scales)."""
     from flatbuffers import flexbuffers
-
-    n = len(anchors)
-    b = flatbuffers.Builder(1 << 16)
-
-    def ivec(start, vals):
-        start(b, len(vals))
-        for v in reversed(vals):
-            b.PrependInt32(v)
-        return b.EndVector()
-
-    def tensor(name, shape, ttype, buf):
-        nm = b.CreateString(name)
-        sh = ivec(tflite.TensorStartShapeVector, shape)
-        tflite.TensorStart(b)
-        tflite.TensorAddShape(b, sh)
-        tflite.TensorAddType(b, ttype)
-        tflite.TensorAddBuffer(b, buf)
-        tflite.TensorAddName(b, nm)
-        return tflite.TensorEnd(b)
 
     fbb = flexbuffers.Builder()
     with fbb.Map():
@@ -490,24 +539,27 @@ def postprocess_model(tflite, anchors, num_classes, opts):
         fbb.Float("x_scale", 10.0)
         fbb.Float("h_scale", 5.0)
         fbb.Float("w_scale", 5.0)
-    custom = bytes(fbb.Finish())
+    return bytes(fbb.Finish())
 
+
+def _pp_tensors(tflite, b, n, num_classes, m):
+    """Boxes, scores, anchors (buffer 1) and the four outputs: the tensors vector."""
     T = tflite.TensorType
-    m = opts["max_detections"]
-    tens = [tensor("boxes", [1, n, 4], T.FLOAT32, 0),
-            tensor("scores", [1, n, num_classes + 1], T.FLOAT32, 0),
-            tensor("anchors", [n, 4], T.FLOAT32, 1),
-            tensor("det_boxes", [1, m, 4], T.FLOAT32, 0),
-            tensor("det_classes", [1, m], T.FLOAT32, 0),
-            tensor("det_scores", [1, m], T.FLOAT32, 0),
-            tensor("num_det", [1], T.FLOAT32, 0)]
-    tflite.SubGraphStartTensorsVector(b, len(tens))
-    for t in reversed(tens):
-        b.PrependUOffsetTRelative(t)
-    tv = b.EndVector()
+    tens = [_fb_tensor(tflite, b, "boxes", [1, n, 4], T.FLOAT32, 0),
+            _fb_tensor(tflite, b, "scores", [1, n, num_classes + 1], T.FLOAT32, 0),
+            _fb_tensor(tflite, b, "anchors", [n, 4], T.FLOAT32, 1),
+            _fb_tensor(tflite, b, "det_boxes", [1, m, 4], T.FLOAT32, 0),
+            _fb_tensor(tflite, b, "det_classes", [1, m], T.FLOAT32, 0),
+            _fb_tensor(tflite, b, "det_scores", [1, m], T.FLOAT32, 0),
+            _fb_tensor(tflite, b, "num_det", [1], T.FLOAT32, 0)]
+    return _fb_offsets(b, tflite.SubGraphStartTensorsVector, tens)
+
+
+def _pp_subgraph(tflite, b, tensors, custom):
+    """The one operator (opcode 0, inputs 0..2, outputs 3..6) and its subgraph."""
     co = b.CreateNumpyVector(np.frombuffer(custom, dtype=np.uint8))
-    ins = ivec(tflite.OperatorStartInputsVector, [0, 1, 2])
-    outs = ivec(tflite.OperatorStartOutputsVector, [3, 4, 5, 6])
+    ins = _fb_ivec(b, tflite.OperatorStartInputsVector, [0, 1, 2])
+    outs = _fb_ivec(b, tflite.OperatorStartOutputsVector, [3, 4, 5, 6])
     tflite.OperatorStart(b)
     tflite.OperatorAddOpcodeIndex(b, 0)
     tflite.OperatorAddInputs(b, ins)
@@ -515,49 +567,62 @@ def postprocess_model(tflite, anchors, num_classes, opts):
     tflite.OperatorAddCustomOptions(b, co)
     tflite.OperatorAddCustomOptionsFormat(b, tflite.CustomOptionsFormat.FLEXBUFFERS)
     op = tflite.OperatorEnd(b)
-    tflite.SubGraphStartOperatorsVector(b, 1)
-    b.PrependUOffsetTRelative(op)
-    ov = b.EndVector()
-    si = ivec(tflite.SubGraphStartInputsVector, [0, 1])
-    so = ivec(tflite.SubGraphStartOutputsVector, [3, 4, 5, 6])
+    ov = _fb_offsets(b, tflite.SubGraphStartOperatorsVector, [op])
+    si = _fb_ivec(b, tflite.SubGraphStartInputsVector, [0, 1])
+    so = _fb_ivec(b, tflite.SubGraphStartOutputsVector, [3, 4, 5, 6])
     tflite.SubGraphStart(b)
-    tflite.SubGraphAddTensors(b, tv)
+    tflite.SubGraphAddTensors(b, tensors)
     tflite.SubGraphAddInputs(b, si)
     tflite.SubGraphAddOutputs(b, so)
     tflite.SubGraphAddOperators(b, ov)
-    sg = tflite.SubGraphEnd(b)
+    return tflite.SubGraphEnd(b)
+
+
+def _pp_opcode(tflite, b):
     cc = b.CreateString("TFLite_Detection_PostProcess")
     tflite.OperatorCodeStart(b)
     tflite.OperatorCodeAddDeprecatedBuiltinCode(b, tflite.BuiltinOperator.CUSTOM)
     tflite.OperatorCodeAddBuiltinCode(b, tflite.BuiltinOperator.CUSTOM)
     tflite.OperatorCodeAddCustomCode(b, cc)
     tflite.OperatorCodeAddVersion(b, 1)
-    opc = tflite.OperatorCodeEnd(b)
+    return tflite.OperatorCodeEnd(b)
+
+
+def _pp_buffers(tflite, b, anchors):
+    """Buffer 0 empty, buffer 1 the float32 anchors: the buffers vector."""
     data = b.CreateNumpyVector(np.frombuffer(anchors.astype(np.float32).tobytes(), dtype=np.uint8))
     tflite.BufferStart(b)
     empty = tflite.BufferEnd(b)
     tflite.BufferStart(b)
     tflite.BufferAddData(b, data)
     abuf = tflite.BufferEnd(b)
-    tflite.ModelStartBuffersVector(b, 2)
-    b.PrependUOffsetTRelative(abuf)
-    b.PrependUOffsetTRelative(empty)
-    bv = b.EndVector()
-    tflite.ModelStartOperatorCodesVector(b, 1)
-    b.PrependUOffsetTRelative(opc)
-    ocv = b.EndVector()
-    tflite.ModelStartSubgraphsVector(b, 1)
-    b.PrependUOffsetTRelative(sg)
-    sgv = b.EndVector()
+    return _fb_offsets(b, tflite.ModelStartBuffersVector, [empty, abuf])
+
+
+def _pp_finish(tflite, b, buffers, opcode, subgraph):
+    ocv = _fb_offsets(b, tflite.ModelStartOperatorCodesVector, [opcode])
+    sgv = _fb_offsets(b, tflite.ModelStartSubgraphsVector, [subgraph])
     desc = b.CreateString("scout gen_golden TFLite_Detection_PostProcess")
     tflite.ModelStart(b)
     tflite.ModelAddVersion(b, 3)
     tflite.ModelAddOperatorCodes(b, ocv)
     tflite.ModelAddSubgraphs(b, sgv)
     tflite.ModelAddDescription(b, desc)
-    tflite.ModelAddBuffers(b, bv)
+    tflite.ModelAddBuffers(b, buffers)
     b.Finish(tflite.ModelEnd(b), file_identifier=b"TFL3")
     return bytes(b.Output())
+
+
+def postprocess_model(tflite, anchors, num_classes, opts):
+    import flatbuffers
+
+    b = flatbuffers.Builder(1 << 16)
+    custom = _pp_custom_options(num_classes, opts)
+    tensors = _pp_tensors(tflite, b, len(anchors), num_classes, opts["max_detections"])
+    subgraph = _pp_subgraph(tflite, b, tensors, custom)
+    opcode = _pp_opcode(tflite, b)
+    buffers = _pp_buffers(tflite, b, anchors)
+    return _pp_finish(tflite, b, buffers, opcode, subgraph)
 
 
 POSTPROCESS_CASES = (
@@ -629,6 +694,73 @@ def write_postprocess(tflite, lit, out_dir, stamp, headers):
 
 # ---------------------------------------------------------------------------------------------
 
+RECORD_TYPES = dict(conv="golden_conv_t", add="golden_add_t", pad="golden_pad_t",
+                    concat="golden_concat_t", logistic="golden_logistic_t",
+                    quantize="golden_quantize_t", dequantize="golden_dequantize_t")
+
+
+def case_input(inp, name, in_range, rng):
+    """The random input of one case: float in in_range, any uint8, every int8 value once for
+    logistic cases, else any int8."""
+    shape = inp["shape"]
+    if inp["dtype"] == np.float32:
+        return rng.uniform(in_range[0], in_range[1], shape).astype(np.float32)
+    if inp["dtype"] == np.uint8:
+        return rng.integers(0, 256, shape, dtype=np.uint8)
+    if name.startswith("logistic"):
+        return rng.permutation(np.arange(-128, 128, dtype=np.int8)).reshape(shape)
+    return rng.integers(-128, 128, shape, dtype=np.int8)
+
+
+def write_case(tf, tflite, lit, case, rng, out_dir, stamp):
+    """Converts, runs and dumps one model into <name>.h; returns (file name, its Writer)."""
+    name, model, in_range, in_type = case
+    buf = convert(tf, model, in_range, in_type, rng)
+    it = lit.Interpreter(model_content=buf,
+                         experimental_op_resolver_type=lit.OpResolverType.BUILTIN_REF,
+                         experimental_preserve_all_tensors=True)
+    it.allocate_tensors()
+    inp = it.get_input_details()[0]
+    it.set_tensor(inp["index"], case_input(inp, name, in_range, rng))
+    it.invoke()
+    w = Writer(name)
+    dump_model(tflite, it, buf, w)
+    fname = "%s.h" % name
+    with open(os.path.join(out_dir, fname), "w") as f:
+        f.write("/* Generated by tools/nn/gen_golden.py (%s). Do not edit. */\n" % stamp)
+        f.write("".join(w.body))
+    print("%-24s %s" % (name, ", ".join("%s x%d" % (k, len(v))
+                                      for k, v in w.records.items() if v)))
+    return fname, w
+
+
+def write_anchors(out_dir, stamp, headers):
+    anchors = ssd_anchors()
+    q16 = np.array([[int(tflite_round(float(v) * 65536.0)) for v in a] for a in anchors])
+    with open(os.path.join(out_dir, "ssd_anchors.h"), "w") as f:
+        f.write("/* Generated by tools/nn/gen_golden.py (%s). Do not edit.\n"
+                " * SSD anchors of the default configuration (yc, xc, h, w) x 65536. */\n"
+                "#include <stdint.h>\n" % stamp)
+        f.write("#define GOLDEN_SSD_ANCHOR_COUNT %d\n" % len(q16))
+        f.write(c_array("int32_t", "golden_ssd_anchors_q16", ints(q16), 8))
+    headers.append("ssd_anchors.h")
+
+
+def write_index(out_dir, stamp, headers, all_records):
+    """golden_all.h: the stamp, every header, and one record table per op kind."""
+    with open(os.path.join(out_dir, "golden_all.h"), "w") as f:
+        f.write("/* Generated by tools/nn/gen_golden.py. Do not edit. */\n")
+        f.write("#ifndef GOLDEN_ALL_H\n#define GOLDEN_ALL_H\n#include \"golden_types.h\"\n")
+        f.write("#define GOLDEN_STAMP \"%s\"\n" % stamp)
+        for h in headers:
+            f.write("#include \"%s\"\n" % h)
+        for k, recs in all_records.items():
+            f.write("static const %s golden_%s[] = {\n  %s,\n};\n" % (
+                RECORD_TYPES[k], k, ",\n  ".join(recs) if recs else "{0}"))
+            f.write("#define GOLDEN_%s_COUNT %d\n" % (k.upper(), len(recs)))
+        f.write("#endif\n")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     here = os.path.dirname(os.path.abspath(__file__))
@@ -650,63 +782,15 @@ def main():
     os.makedirs(out_dir, exist_ok=True)
     rng = np.random.default_rng(args.seed)
     headers = []
-    all_records = {k: [] for k in
-                   ("conv", "add", "pad", "concat", "logistic", "quantize", "dequantize")}
-    for name, model, in_range, in_type in build_models(tf, keras, rng):
-        buf = convert(tf, model, in_range, in_type, rng)
-        it = lit.Interpreter(model_content=buf,
-                             experimental_op_resolver_type=lit.OpResolverType.BUILTIN_REF,
-                             experimental_preserve_all_tensors=True)
-        it.allocate_tensors()
-        inp = it.get_input_details()[0]
-        shape = inp["shape"]
-        if inp["dtype"] == np.float32:
-            data = rng.uniform(in_range[0], in_range[1], shape).astype(np.float32)
-        elif inp["dtype"] == np.uint8:
-            data = rng.integers(0, 256, shape, dtype=np.uint8)
-        elif name.startswith("logistic"):
-            data = rng.permutation(np.arange(-128, 128, dtype=np.int8)).reshape(shape)
-        else:
-            data = rng.integers(-128, 128, shape, dtype=np.int8)
-        it.set_tensor(inp["index"], data)
-        it.invoke()
-        w = Writer(name)
-        dump_model(tflite, it, buf, w)
-        fname = "%s.h" % name
-        with open(os.path.join(out_dir, fname), "w") as f:
-            f.write("/* Generated by tools/nn/gen_golden.py (%s). Do not edit. */\n" % stamp)
-            f.write("".join(w.body))
+    all_records = {k: [] for k in RECORD_TYPES}
+    for case in build_models(tf, keras, rng):
+        fname, w = write_case(tf, tflite, lit, case, rng, out_dir, stamp)
         headers.append(fname)
         for k in all_records:
             all_records[k] += w.records[k]
-        print("%-24s %s" % (name, ", ".join("%s x%d" % (k, len(v))
-                                          for k, v in w.records.items() if v)))
-
-    anchors = ssd_anchors()
-    q16 = np.array([[int(tflite_round(float(v) * 65536.0)) for v in a] for a in anchors])
-    with open(os.path.join(out_dir, "ssd_anchors.h"), "w") as f:
-        f.write("/* Generated by tools/nn/gen_golden.py (%s). Do not edit.\n"
-                " * SSD anchors of the default configuration (yc, xc, h, w) x 65536. */\n"
-                "#include <stdint.h>\n" % stamp)
-        f.write("#define GOLDEN_SSD_ANCHOR_COUNT %d\n" % len(q16))
-        f.write(c_array("int32_t", "golden_ssd_anchors_q16", ints(q16), 8))
-    headers.append("ssd_anchors.h")
+    write_anchors(out_dir, stamp, headers)
     write_postprocess(tflite, lit, out_dir, stamp, headers)
-
-    with open(os.path.join(out_dir, "golden_all.h"), "w") as f:
-        f.write("/* Generated by tools/nn/gen_golden.py. Do not edit. */\n")
-        f.write("#ifndef GOLDEN_ALL_H\n#define GOLDEN_ALL_H\n#include \"golden_types.h\"\n")
-        f.write("#define GOLDEN_STAMP \"%s\"\n" % stamp)
-        for h in headers:
-            f.write("#include \"%s\"\n" % h)
-        types = dict(conv="golden_conv_t", add="golden_add_t", pad="golden_pad_t",
-                     concat="golden_concat_t", logistic="golden_logistic_t",
-                     quantize="golden_quantize_t", dequantize="golden_dequantize_t")
-        for k, recs in all_records.items():
-            f.write("static const %s golden_%s[] = {\n  %s,\n};\n" % (
-                types[k], k, ",\n  ".join(recs) if recs else "{0}"))
-            f.write("#define GOLDEN_%s_COUNT %d\n" % (k.upper(), len(recs)))
-        f.write("#endif\n")
+    write_index(out_dir, stamp, headers, all_records)
     total = sum(os.path.getsize(os.path.join(out_dir, h)) for h in headers)
     print("wrote %d headers, %d bytes, to %s" % (len(headers) + 1, total, out_dir))
     return 0
