@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <initializer_list>
 #include <map>
 #include <set>
 #include <sstream>
@@ -161,24 +162,20 @@ void check_policy(const std::string &p) {
     throw UsageError("unknown policy \"" + p + "\" (random, wall, spiral or rotate)");
 }
 
-int cmd_run(const Args &a) {
-  if (!a.positional().empty())
-    throw UsageError("unexpected argument " + a.positional()[0]);
-  sim::FlightConfig fc;
-  fc.policy = a.str("--policy", "random");
-  check_policy(fc.policy);
-  fc.speed_mps = a.num("--speed", 0.5, 0.01, 1.2);
-  fc.seed = static_cast<uint32_t>(a.integer("--seed", 1, 0, 0xffffffffL));
-  common_flight(a, fc);
-  const std::string lcm = a.str("--lcm", "memq");
+// --lcm memq | udpm | URL -> the provider URL.
+std::string lcm_url(const std::string &lcm) {
   if (lcm == "memq")
-    fc.lcm_url = "memq://";
-  else if (lcm == "udpm")
-    fc.lcm_url = kUdpmDefault;
-  else if (lcm.rfind("memq://", 0) == 0 || lcm.rfind("udpm://", 0) == 0)
-    fc.lcm_url = lcm;
-  else
-    throw UsageError("--lcm: \"" + lcm + "\" is not memq, udpm or a memq:// / udpm:// URL");
+    return "memq://";
+  if (lcm == "udpm")
+    return kUdpmDefault;
+  if (lcm.rfind("memq://", 0) == 0 || lcm.rfind("udpm://", 0) == 0)
+    return lcm;
+  throw UsageError("--lcm: \"" + lcm + "\" is not memq, udpm or a memq:// / udpm:// URL");
+}
+
+// --lcm, --node, --log, --pace and the link timeouts.
+void link_options(const Args &a, sim::FlightConfig &fc) {
+  fc.lcm_url = lcm_url(a.str("--lcm", "memq"));
   const bool memq = fc.lcm_url.rfind("memq://", 0) == 0;
   const std::string node = a.str("--node", memq ? "inproc" : "process");
   if (node != "inproc" && node != "process")
@@ -190,36 +187,62 @@ int cmd_run(const Args &a) {
   fc.pace = a.num("--pace", 0.0, 0.0, 1000.0);
   fc.connect_timeout_ms = static_cast<int>(a.integer("--connect-timeout-ms", 5000, 1, 600000));
   fc.setpoint_timeout_ms = static_cast<int>(a.integer("--setpoint-timeout-ms", 2000, 1, 600000));
+}
+
+sim::FlightConfig run_config(const Args &a) {
+  if (!a.positional().empty())
+    throw UsageError("unexpected argument " + a.positional()[0]);
+  sim::FlightConfig fc;
+  fc.policy = a.str("--policy", "random");
+  check_policy(fc.policy);
+  fc.speed_mps = a.num("--speed", 0.5, 0.01, 1.2);
+  fc.seed = static_cast<uint32_t>(a.integer("--seed", 1, 0, 0xffffffffL));
+  common_flight(a, fc);
+  link_options(a, fc);
+  return fc;
+}
+
+void run_pictures(const std::string &out, const sim::Room &room, const sim::FlightConfig &fc,
+                  const sim::FlightResult &res) {
+  char title[160];
+  std::snprintf(title, sizeof title, "%s %.1f m/s seed %u: coverage %.0f%% (%d/%d)",
+                fc.policy.c_str(), fc.speed_mps, fc.seed, 100 * res.coverage, res.cells_visited,
+                res.cells_total);
+  sim::render_heatmap(room, res.occupancy, title, out + "/heatmap.png");
+  sim::render_trajectory(room, res.trajectory, res.objects_first_seen_s, title,
+                         out + "/trajectory.png");
+}
+
+void run_print(const std::string &out, const sim::Room &room, const sim::FlightConfig &fc,
+               const sim::FlightResult &res, bool pictures) {
+  std::printf(
+      "%s on %s at %.2f m/s, seed %u: coverage %.1f%% (%d/%d cells), %d collisions, "
+      "min clearance %.3f m, %.1f m flown, %.1f s simulated in %.3f s (x%.0f real time)\n",
+      fc.policy.c_str(), room.name.c_str(), fc.speed_mps, fc.seed, 100 * res.coverage,
+      res.cells_visited, res.cells_total, res.collisions, res.min_clearance_m, res.distance_m,
+      res.sim_time_s, res.wall_time_s,
+      res.wall_time_s > 0 ? res.sim_time_s / res.wall_time_s : 0.0);
+  std::printf("wrote %s/summary.json %s/trajectory.csv", out.c_str(), out.c_str());
+  if (pictures)
+    std::printf(" %s/heatmap.png %s/trajectory.png", out.c_str(), out.c_str());
+  if (!fc.log_path.empty())
+    std::printf(" %s", fc.log_path.c_str());
+  std::printf("\n");
+}
+
+int cmd_run(const Args &a) {
+  const sim::FlightConfig fc = run_config(a);
   const std::string out = a.str("--out", "sim-out");
   const sim::Room room = sim::room_load(a.str("--room", "rooms/paper.json"));
   make_dir(out);
   const sim::FlightResult res = sim::flight_run(room, fc);
   sim::report_summary(out + "/summary.json", room, fc, res);
   sim::report_trajectory(out + "/trajectory.csv", res);
-  if (!a.flag("--no-pictures")) {
-    char title[160];
-    std::snprintf(title, sizeof title, "%s %.1f m/s seed %u: coverage %.0f%% (%d/%d)",
-                  fc.policy.c_str(), fc.speed_mps, fc.seed, 100 * res.coverage, res.cells_visited,
-                  res.cells_total);
-    sim::render_heatmap(room, res.occupancy, title, out + "/heatmap.png");
-    sim::render_trajectory(room, res.trajectory, res.objects_first_seen_s, title,
-                           out + "/trajectory.png");
-  }
-  if (!a.flag("--quiet")) {
-    std::printf(
-        "%s on %s at %.2f m/s, seed %u: coverage %.1f%% (%d/%d cells), %d collisions, "
-        "min clearance %.3f m, %.1f m flown, %.1f s simulated in %.3f s (x%.0f real time)\n",
-        fc.policy.c_str(), room.name.c_str(), fc.speed_mps, fc.seed, 100 * res.coverage,
-        res.cells_visited, res.cells_total, res.collisions, res.min_clearance_m, res.distance_m,
-        res.sim_time_s, res.wall_time_s,
-        res.wall_time_s > 0 ? res.sim_time_s / res.wall_time_s : 0.0);
-    std::printf("wrote %s/summary.json %s/trajectory.csv", out.c_str(), out.c_str());
-    if (!a.flag("--no-pictures"))
-      std::printf(" %s/heatmap.png %s/trajectory.png", out.c_str(), out.c_str());
-    if (!fc.log_path.empty())
-      std::printf(" %s", fc.log_path.c_str());
-    std::printf("\n");
-  }
+  const bool pictures = !a.flag("--no-pictures");
+  if (pictures)
+    run_pictures(out, room, fc, res);
+  if (!a.flag("--quiet"))
+    run_print(out, room, fc, res, pictures);
   return 0;
 }
 
@@ -278,35 +301,78 @@ int cmd_check(const Args &a) {
   return 0;
 }
 
+// Value options and flags every flight command takes.
+const std::set<std::string> &flight_values() {
+  static const std::set<std::string> v = {"--room",     "--duration",  "--seed",
+                                          "--out",      "--tof-rate",  "--tof-latency",
+                                          "--tof-rays", "--drone-tau", "--drone-accel"};
+  return v;
+}
+
+std::set<std::string> flight_values_and(std::initializer_list<std::string> more) {
+  std::set<std::string> v = flight_values();
+  v.insert(more);
+  return v;
+}
+
+int main_run(int argc, char **argv, int first) {
+  static const std::set<std::string> values =
+      flight_values_and({"--policy", "--speed", "--lcm", "--log", "--node", "--connect-timeout-ms",
+                         "--setpoint-timeout-ms", "--pace"});
+  return cmd_run(Args(argc, argv, first, values, {"--drift", "--no-pictures", "--quiet"}));
+}
+
+int main_sweep(int argc, char **argv, int first) {
+  static const std::set<std::string> values =
+      flight_values_and({"--policies", "--speeds", "--runs", "--jobs"});
+  return cmd_sweep(Args(argc, argv, first, values, {"--drift", "--no-progress"}));
+}
+
+int main_check(int argc, char **argv, int first) {
+  return cmd_check(Args(argc, argv, first, {}, {}));
+}
+
+int main_help(int, char **, int) {
+  std::fputs(kUsage, stdout);
+  return 0;
+}
+
+// The subcommands: name -> entry point (argv[first] is its first option). Adding a command is
+// one line here; it throws UsageError (status 2), sim::RoomError (3) or
+// any std::exception (1).
+struct CommandSpec {
+  const char *name;
+  int (*run)(int argc, char **argv, int first);
+};
+constexpr CommandSpec kCommands[] = {
+    {"run", main_run},
+    {"sweep", main_sweep},
+    {"check-room", main_check},
+    {"help", main_help},
+    {"--help", main_help},
+    {"-h", main_help},
+};
+
+int dispatch(int argc, char **argv) {
+  const std::string cmd = argc > 1 ? argv[1] : "";
+  for (const CommandSpec &c : kCommands)
+    if (cmd == c.name)
+      return c.run(argc, argv, 2);
+  throw UsageError(cmd.empty() ? "missing command" : "unknown command \"" + cmd + "\"");
+}
+
+int usage_error(const char *what) {
+  std::fprintf(stderr, "scout-sim: %s\n%s", what, kUsage);
+  return 2;
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
-  const std::string cmd = argc > 1 ? argv[1] : "";
   try {
-    if (cmd == "help" || cmd == "--help" || cmd == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    const std::set<std::string> flight_vals = {"--room",     "--duration",  "--seed",
-                                               "--out",      "--tof-rate",  "--tof-latency",
-                                               "--tof-rays", "--drone-tau", "--drone-accel"};
-    if (cmd == "run") {
-      std::set<std::string> v = flight_vals;
-      v.insert({"--policy", "--speed", "--lcm", "--log", "--node", "--connect-timeout-ms",
-                "--setpoint-timeout-ms", "--pace"});
-      return cmd_run(Args(argc, argv, 2, v, {"--drift", "--no-pictures", "--quiet"}));
-    }
-    if (cmd == "sweep") {
-      std::set<std::string> v = flight_vals;
-      v.insert({"--policies", "--speeds", "--runs", "--jobs"});
-      return cmd_sweep(Args(argc, argv, 2, v, {"--drift", "--no-progress"}));
-    }
-    if (cmd == "check-room")
-      return cmd_check(Args(argc, argv, 2, {}, {}));
-    throw UsageError(cmd.empty() ? "missing command" : "unknown command \"" + cmd + "\"");
+    return dispatch(argc, argv);
   } catch (const UsageError &e) {
-    std::fprintf(stderr, "scout-sim: %s\n%s", e.what(), kUsage);
-    return 2;
+    return usage_error(e.what());
   } catch (const sim::RoomError &e) {
     std::fprintf(stderr, "scout-sim: bad room file: %s\n", e.what());
     return 3;
