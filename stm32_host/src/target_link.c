@@ -12,14 +12,13 @@ void target_link_init(target_link_t *tl) {
 
 static scout_status_t on_detections(target_link_t *tl, target_map_t *tm, const link_packet_t *pkt,
                                     uint32_t arrival_ms) {
-  link_detections_t det;
-  const scout_status_t st = link_detections_decode(pkt, &det);
+  const scout_status_t st = link_detections_decode(pkt, &tl->det);
   if (st != SCOUT_OK) {
     ++tl->counters.decode_errors;
     return st;
   }
   ++tl->counters.detections;
-  (void)target_map_add_detections(tm, &det, arrival_ms);
+  (void)target_map_add_detections(tm, &tl->det, arrival_ms);
   return SCOUT_OK;
 }
 
@@ -73,10 +72,9 @@ uint32_t target_link_feed(target_link_t *tl, target_map_t *tm, const uint8_t *by
   }
   uint32_t frames = 0u;
   for (size_t i = 0; i < n; ++i) {
-    link_packet_t pkt;
-    if (link_decoder_feed(&tl->decoder, bytes[i], &pkt) == SCOUT_OK) {
+    if (link_decoder_feed(&tl->decoder, bytes[i], &tl->rx) == SCOUT_OK) {
       ++frames;
-      (void)target_link_packet(tl, tm, &pkt, arrival_ms);
+      (void)target_link_packet(tl, tm, &tl->rx, arrival_ms);
     }
   }
   return frames;

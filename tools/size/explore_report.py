@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
 """Size and stack report of the exploration library (libexplore.a) in an stm32 build.
 
-Usage: explore_report.py STM32_BUILD_DIR [--text-limit B] [--ram-limit B] [--stack-limit B]
+Usage: explore_report.py STM32_BUILD_DIR [--text-limit B] [--target-text-limit B] [--ram-limit B]
+                         [--stack-limit B]
 
-Sizes come from arm-none-eabi-size on libexplore.a (text includes read-only data). The stack
-depth of one explore_step() call is the deepest path through the call graph that GCC writes with
+Sizes come from arm-none-eabi-size on libexplore.a (text includes read-only data): the policies
+and supervisor against --text-limit, the target map's objects (target_map, target_link) against
+--target-text-limit. The stack depth of one explore_step() call, and of each target map entry
+the firmware calls (TARGET_ROOTS), is the deepest path through the call graph that GCC writes with
 -fcallgraph-info=su (.ci files of libexplore and libscout_common), each function counted with its
 -fstack-usage frame. Functions outside those graphs (the C library's memcpy / memset, emitted by
 the compiler for struct copies) are counted with a fixed, documented allowance. The graph must be
@@ -21,6 +24,9 @@ import sys
 # push at most a few registers); anything else unknown is an error.
 LIBC_ALLOWANCE = {"memcpy": 32, "memset": 32, "memmove": 32}
 ROOT = "explore_step"
+# The target map: its objects have their own text budget, its entry points the same stack limit.
+TARGET_OBJECTS = ("target_map.c", "target_link.c")
+TARGET_ROOTS = ("target_link_feed", "target_link_packet", "target_map_push_pose")
 
 NODE_RE = re.compile(r'node: \{ title: "([^"]+)" label: "([^"]*)"')
 EDGE_RE = re.compile(r'edge: \{ sourcename: "([^"]+)" targetname: "([^"]+)"')
@@ -103,6 +109,7 @@ def parse_args():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("build_dir")
     ap.add_argument("--text-limit", type=int, default=12 * 1024)
+    ap.add_argument("--target-text-limit", type=int, default=6 * 1024)
     ap.add_argument("--ram-limit", type=int, default=1024)
     ap.add_argument("--stack-limit", type=int, default=512)
     ap.add_argument("--size-tool", default="arm-none-eabi-size")
@@ -114,37 +121,40 @@ def report_sizes(a, lib):
     rows = lib_sizes(a.size_tool, lib)
     print("libexplore.a (stm32, MinSizeRel), bytes:")
     print("  %7s %6s %6s  %s" % ("text", "data", "bss", "object"))
-    text = data = bss = 0
+    text = data = bss = target = 0
     for t, d, b, name in rows:
         if name.startswith("(TOTALS)"):
             continue
         text, data, bss = text + t, data + d, bss + b
+        target += t if name.startswith(TARGET_OBJECTS) else 0
         print("  %7d %6d %6d  %s" % (t, d, b, name.split(" ")[0]))
     print("  %7d %6d %6d  total" % (text, data, bss))
-    print("  .text      %6d / %d %s" % (text, a.text_limit, "ok" if text <= a.text_limit else "OVER"))
+    text -= target
+    print("  .text      %6d / %d %s (policies, supervisor)" % (text, a.text_limit, "ok" if text <= a.text_limit else "OVER"))
+    print("  .text      %6d / %d %s (target map)" % (target, a.target_text_limit, "ok" if target <= a.target_text_limit else "OVER"))
     print("  .data+.bss %6d / %d %s" % (data + bss, a.ram_limit, "ok" if data + bss <= a.ram_limit else "OVER"))
-    return text <= a.text_limit and data + bss <= a.ram_limit
+    return text <= a.text_limit and target <= a.target_text_limit and data + bss <= a.ram_limit
 
 
 def report_common(a):
     """Text of the shared-core objects the library calls (informative, no budget)."""
     common = os.path.join(a.build_dir, "lib", "libscout_common.a")
     if os.path.isfile(common):
-        used = [r for r in lib_sizes(a.size_tool, common) if re.match(r"(angle|rng)\.c", r[3])]
+        used = [r for r in lib_sizes(a.size_tool, common) if re.match(r"(angle|rng|link)\.c", r[3])]
         extra = sum(r[0] for r in used)
-        print("  + scout_common objects it calls (angle, rng): text %d" % extra)
+        print("  + scout_common objects it calls (angle, rng, link): text %d" % extra)
 
 
-def report_stack(a):
-    """Deepest stack of one ROOT call against the budget; True when within it, None without a graph."""
+def report_stack(a, root=ROOT):
+    """Deepest stack of one root call against the budget; True when within it, None without a graph."""
     dirs = [os.path.join(a.build_dir, "stm32_host"), os.path.join(a.build_dir, "common")]
     frames, kinds, edges = load_graph(dirs)
-    if ROOT not in frames:
-        print("explore_report: no call graph for %s (missing -fcallgraph-info=su?)" % ROOT, file=sys.stderr)
+    if root not in frames:
+        print("explore_report: no call graph for %s (missing -fcallgraph-info=su?)" % root, file=sys.stderr)
         return None
     errors = []
-    depth, path = deepest(ROOT, frames, kinds, edges, errors)
-    print("stack of one %s call (-fstack-usage frames along the deepest call chain):" % ROOT)
+    depth, path = deepest(root, frames, kinds, edges, errors)
+    print("stack of one %s call (-fstack-usage frames along the deepest call chain):" % root)
     for n in path:
         name = n.split(":")[-1]
         size = frames.get(n, LIBC_ALLOWANCE.get(n.split(" ")[0], 0))
@@ -163,10 +173,11 @@ def main():
         return 2
     ok = report_sizes(a, lib)
     report_common(a)
-    stack_ok = report_stack(a)
-    if stack_ok is None:
-        return 2
-    ok = ok and stack_ok
+    for root in (ROOT,) + TARGET_ROOTS:
+        stack_ok = report_stack(a, root)
+        if stack_ok is None:
+            return 2
+        ok = ok and stack_ok
     print("explore budget: " + ("ok" if ok else "FAILED"))
     return 0 if ok else 1
 

@@ -32,6 +32,8 @@ typedef struct target_link_counters {
 
 typedef struct target_link {
   link_decoder_t decoder;  ///< UART frames -> packets (target_link_feed only)
+  link_packet_t rx;        ///< the decoder's last packet (here, not on the caller's stack)
+  link_detections_t det;   ///< the last detections decoded (idem)
   target_link_counters_t counters;
   link_status_t status;  ///< last heartbeat
   bool have_status;
