@@ -46,6 +46,11 @@ typedef struct nn_detector_config {
   uint8_t start_running;         ///< 1: process frames from init (1); 0: wait for START
   uint32_t status_every_frames;  ///< heartbeat every this many frames, 0 = not by count (0)
   uint32_t status_every_ms;      ///< heartbeat when this many ms passed since the last (1000)
+  /// Runs one inference of `engine` (NULL, the default: nn_engine_run on the calling core). The
+  /// GAP8 port sends nn_engine_run to the cluster as a task here (team forks and cluster DMA
+  /// are cluster-side calls); the host opens its thread cluster around the call.
+  scout_status_t (*run)(nn_engine_t *engine, void *user);
+  void *run_user;  ///< passed to run
 } nn_detector_config_t;
 
 /// Application state (no pointers into it are kept elsewhere; one per GAP8).

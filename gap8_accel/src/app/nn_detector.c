@@ -164,7 +164,7 @@ static scout_status_t run_model(nn_detector_t *det, const uint8_t *gray, uint32_
   scout_status_t st = nn_frame_to_input(gray, pixels, det->lut[det->model_id],
                                         nn_engine_input_channels(e), nn_engine_input(e));
   if (st == SCOUT_OK) {
-    st = nn_engine_run(e);
+    st = det->config.run != NULL ? det->config.run(e, det->config.run_user) : nn_engine_run(e);
   }
   nn_ssd_detection_t d[LINK_MAX_BOXES];
   int32_t n = 0;

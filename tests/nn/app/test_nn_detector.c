@@ -196,9 +196,17 @@ static void test_lut_matches_double_formula(void) {
   UT_EQ(mismatches, 0);
 }
 
+static scout_status_t counting_run(nn_engine_t *e, void *user) {
+  ++*(uint32_t *)user;
+  return nn_engine_run(e);
+}
+
 static void test_frame_to_link_equals_engine(void) {
   nn_detector_t det;
   nn_detector_config_t c = tiny_config();
+  uint32_t runs = 0;
+  c.run = counting_run;  // the GAP8 port's seam: inference on the cluster
+  c.run_user = &runs;
   if (!setup(&det, &c)) {
     return;
   }
@@ -221,6 +229,7 @@ static void test_frame_to_link_equals_engine(void) {
     UT_EQ(got.timestamp_ms, 1000u * seed);
     expect_boxes(&got, d, n, 0);
     UT_EQ(det.frames, seed);
+    UT_EQ(runs, seed);
   }
 }
 
