@@ -526,16 +526,8 @@ scout_status_t nn_x86z_conv1x1_s8_range(const nn_conv_params_t *params,
                                         const int32_t *bias, const nn_dims_t *output_dims,
                                         int8_t *output, const nn_range_t *range,
                                         const nn_scratch_t *scratch) {
-  if (nn_x86z_conv_packed_size(params, input_dims, filter_dims, output_dims) == 0) {
-    return nn_conv1x1_s8_range(params, quant, input_dims, input, filter_dims, filter, bias,
-                               output_dims, output, range, scratch);
-  }
-  if (nn_conv1x1_s8_prepare(params, input_dims, filter_dims, output_dims) != SCOUT_OK ||
-      !nn_conv_args_valid(quant, input, filter, output, range, output_dims)) {
-    return SCOUT_ERR_ARG;
-  }
-  return z_run(params, quant, input_dims, input, filter_dims, filter, output_dims, output, range,
-               1);
+  return x86_conv_entry(1, nn_x86z_conv_packed_size, z_run, params, quant, input_dims, input,
+                        filter_dims, filter, bias, output_dims, output, range, scratch);
 }
 
 scout_status_t nn_x86z_conv2d_s8_range(const nn_conv_params_t *params,
@@ -545,15 +537,6 @@ scout_status_t nn_x86z_conv2d_s8_range(const nn_conv_params_t *params,
                                        const int32_t *bias, const nn_dims_t *output_dims,
                                        int8_t *output, const nn_range_t *range,
                                        const nn_scratch_t *scratch) {
-  if (nn_x86z_conv_packed_size(params, input_dims, filter_dims, output_dims) == 0) {
-    return nn_conv2d_s8_range(params, quant, input_dims, input, filter_dims, filter, bias,
-                              output_dims, output, range, scratch);
-  }
-  if (!nn_conv_args_valid(quant, input, filter, output, range, output_dims)) {
-    return SCOUT_ERR_ARG;
-  }
-  const int pointwise =
-      filter_dims->h == 1 && filter_dims->w == 1 && params->pad_top == 0 && params->pad_left == 0;
-  return z_run(params, quant, input_dims, input, filter_dims, filter, output_dims, output, range,
-               pointwise);
+  return x86_conv_entry(0, nn_x86z_conv_packed_size, z_run, params, quant, input_dims, input,
+                        filter_dims, filter, bias, output_dims, output, range, scratch);
 }

@@ -1,9 +1,11 @@
 /* The 256-bit CONV_2D GEMM shared by the AVX2 (int16 pairs) and AVX-512 VNNI (uint8 x int8
- * quads) tables: per-group constants, the requantizing epilogue, the micro-tile dispatch and the
- * driver conv_run over output pixels. Included by one .c file each, so it is compiled under that
- * file's ISA flags. The includer defines before it: CONV_MAGIC, CONV_MR, CONV_KMAX, conv_header_t,
- * the element types conv_a_t (A rows) and conv_w_t (packed weights), conv_micro(a, kp, w0, w1, mr,
- * nr, acc), im2col_row(dst, p, id, in_b, h, oy, ox) and FILL_ROW(row, px, k, kp). */
+ * quads) tables: the micro-kernels, per-group constants, the requantizing epilogue, the micro-tile
+ * dispatch and the driver conv_run over output pixels. Included by one .c file each, so it is
+ * compiled under that file's ISA flags. The includer defines before it: CONV_MAGIC, CONV_MR,
+ * CONV_KMAX, conv_header_t, the element types conv_a_t (A rows) and conv_w_t (packed weights),
+ * CONV_KSTEP (A elements per int32 lane), conv_bcast(a) (one lane's A elements in all 8 lanes),
+ * conv_mac(acc, x, w) (acc += the lane's products), im2col_row(dst, p, id, in_b, h, oy, ox) and
+ * FILL_ROW(row, px, k, kp). */
 #ifndef NN_X86_CONV_TILE_H
 #define NN_X86_CONV_TILE_H
 
@@ -78,6 +80,80 @@ static inline __attribute__((always_inline)) void conv_epilogue(const conv_out_c
         int8_t tmp[16];
         _mm_storeu_si128((__m128i *)tmp, r);
         store_part(dst, tmp, base, 8, c->ch_begin, c->ch_end);
+      }
+    }
+  }
+}
+
+/* acc[i][j] = sum over the reduction of A row i x weight group j (CONV_KSTEP taps per lane). */
+/* Full 6-pixel tiles with named accumulators: GCC keeps them in registers without the copies it
+ * inserts around an accumulator array in the loop. */
+#define C_MAC(i, j, w) c##i##j = conv_mac(c##i##j, x_, w)
+#define C_ROW(i, NR2)                                                            \
+  do {                                                                           \
+    const __m256i x_ = conv_bcast(a + (size_t)(i)*kp + (size_t)kk * CONV_KSTEP); \
+    C_MAC(i, 0, w0);                                                             \
+    if (NR2) {                                                                   \
+      C_MAC(i, 1, w1);                                                           \
+    }                                                                            \
+  } while (0)
+
+#define C_MICRO6(NAME, NR2)                                                                     \
+  static void NAME(const conv_a_t *a, int32_t kp, const conv_w_t *b0, const conv_w_t *b1,       \
+                   __m256i acc[CONV_MR][2]) {                                                   \
+    __m256i c00 = _mm256_setzero_si256(), c10 = c00, c20 = c00, c30 = c00, c40 = c00;           \
+    __m256i c50 = c00, c01 = c00, c11 = c00, c21 = c00, c31 = c00, c41 = c00, c51 = c00;        \
+    const int32_t steps = kp / CONV_KSTEP;                                                      \
+    for (int32_t kk = 0; kk < steps; ++kk) {                                                    \
+      const __m256i w0 =                                                                        \
+          _mm256_loadu_si256((const __m256i *)(b0 + (size_t)kk * (8 * CONV_KSTEP)));            \
+      const __m256i w1 =                                                                        \
+          NR2 ? _mm256_loadu_si256((const __m256i *)(b1 + (size_t)kk * (8 * CONV_KSTEP))) : w0; \
+      C_ROW(0, NR2);                                                                            \
+      C_ROW(1, NR2);                                                                            \
+      C_ROW(2, NR2);                                                                            \
+      C_ROW(3, NR2);                                                                            \
+      C_ROW(4, NR2);                                                                            \
+      C_ROW(5, NR2);                                                                            \
+    }                                                                                           \
+    acc[0][0] = c00, acc[1][0] = c10, acc[2][0] = c20, acc[3][0] = c30;                         \
+    acc[4][0] = c40, acc[5][0] = c50, acc[0][1] = c01, acc[1][1] = c11;                         \
+    acc[2][1] = c21, acc[3][1] = c31, acc[4][1] = c41, acc[5][1] = c51;                         \
+  }
+
+C_MICRO6(conv_micro6x2, 1)
+C_MICRO6(conv_micro6x1, 0)
+
+static inline __attribute__((always_inline)) void conv_micro(const conv_a_t *a, int32_t kp,
+                                                             const conv_w_t *b0, const conv_w_t *b1,
+                                                             int mr, int nr,
+                                                             __m256i acc[CONV_MR][2]) {
+  if (mr == CONV_MR) {
+    if (nr > 1) {
+      conv_micro6x2(a, kp, b0, b1, acc);
+    } else {
+      conv_micro6x1(a, kp, b0, b1, acc);
+    }
+    return;
+  }
+#pragma GCC unroll 6
+  for (int i = 0; i < CONV_MR; ++i) {
+    acc[i][0] = _mm256_setzero_si256();
+    acc[i][1] = _mm256_setzero_si256();
+  }
+  const int32_t steps = kp / CONV_KSTEP;
+  for (int32_t kk = 0; kk < steps; ++kk) {
+    const __m256i w0 = _mm256_loadu_si256((const __m256i *)(b0 + (size_t)kk * (8 * CONV_KSTEP)));
+    const __m256i w1 =
+        nr > 1 ? _mm256_loadu_si256((const __m256i *)(b1 + (size_t)kk * (8 * CONV_KSTEP))) : w0;
+#pragma GCC unroll 6
+    for (int i = 0; i < CONV_MR; ++i) {
+      if (i < mr) {
+        const __m256i x = conv_bcast(a + (size_t)i * kp + (size_t)kk * CONV_KSTEP);
+        acc[i][0] = conv_mac(acc[i][0], x, w0);
+        if (nr > 1) {
+          acc[i][1] = conv_mac(acc[i][1], x, w1);
+        }
       }
     }
   }

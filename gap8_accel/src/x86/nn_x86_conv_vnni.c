@@ -93,81 +93,15 @@ scout_status_t nn_x86v_conv_pack(const nn_conv_params_t *params, const nn_dims_t
   return SCOUT_OK;
 }
 
-static inline __m256i bcast_quad(const uint8_t *p) {
+static inline __m256i conv_bcast(const uint8_t *p) {
   int32_t v;
   memcpy(&v, p, sizeof v);
   return _mm256_set1_epi32(v);
 }
 
-/* acc[i][j] = sum over k pairs of A row i x weight group j. */
-/* Full 6-pixel tiles with named accumulators: GCC keeps them in registers without the copies it
- * inserts around an accumulator array in the loop. */
-#define C_MAC(i, j, w) c##i##j = _mm256_dpbusd_epi32(c##i##j, x_, w)
-#define C_ROW(i, NR2)                                                   \
-  do {                                                                  \
-    const __m256i x_ = bcast_quad(a + (size_t)(i)*kp + (size_t)kk * 4); \
-    C_MAC(i, 0, w0);                                                    \
-    if (NR2) {                                                          \
-      C_MAC(i, 1, w1);                                                  \
-    }                                                                   \
-  } while (0)
-
-#define C_MICRO6(NAME, NR2)                                                                      \
-  static void NAME(const uint8_t *a, int32_t kp, const int8_t *b0, const int8_t *b1,             \
-                   __m256i acc[CONV_MR][2]) {                                                    \
-    __m256i c00 = _mm256_setzero_si256(), c10 = c00, c20 = c00, c30 = c00, c40 = c00;            \
-    __m256i c50 = c00, c01 = c00, c11 = c00, c21 = c00, c31 = c00, c41 = c00, c51 = c00;         \
-    const int32_t steps = kp / 4;                                                                \
-    for (int32_t kk = 0; kk < steps; ++kk) {                                                     \
-      const __m256i w0 = _mm256_loadu_si256((const __m256i *)(b0 + (size_t)kk * 32));            \
-      const __m256i w1 = NR2 ? _mm256_loadu_si256((const __m256i *)(b1 + (size_t)kk * 32)) : w0; \
-      C_ROW(0, NR2);                                                                             \
-      C_ROW(1, NR2);                                                                             \
-      C_ROW(2, NR2);                                                                             \
-      C_ROW(3, NR2);                                                                             \
-      C_ROW(4, NR2);                                                                             \
-      C_ROW(5, NR2);                                                                             \
-    }                                                                                            \
-    acc[0][0] = c00, acc[1][0] = c10, acc[2][0] = c20, acc[3][0] = c30;                          \
-    acc[4][0] = c40, acc[5][0] = c50, acc[0][1] = c01, acc[1][1] = c11;                          \
-    acc[2][1] = c21, acc[3][1] = c31, acc[4][1] = c41, acc[5][1] = c51;                          \
-  }
-
-C_MICRO6(conv_micro6x2, 1)
-C_MICRO6(conv_micro6x1, 0)
-
-static inline __attribute__((always_inline)) void conv_micro(const uint8_t *a, int32_t kp,
-                                                             const int8_t *b0, const int8_t *b1,
-                                                             int mr, int nr,
-                                                             __m256i acc[CONV_MR][2]) {
-  if (mr == CONV_MR) {
-    if (nr > 1) {
-      conv_micro6x2(a, kp, b0, b1, acc);
-    } else {
-      conv_micro6x1(a, kp, b0, b1, acc);
-    }
-    return;
-  }
-#pragma GCC unroll 6
-  for (int i = 0; i < CONV_MR; ++i) {
-    acc[i][0] = _mm256_setzero_si256();
-    acc[i][1] = _mm256_setzero_si256();
-  }
-  const int32_t quads = kp / 4;
-  for (int32_t kk = 0; kk < quads; ++kk) {
-    const __m256i w0 = _mm256_loadu_si256((const __m256i *)(b0 + (size_t)kk * 32));
-    const __m256i w1 = nr > 1 ? _mm256_loadu_si256((const __m256i *)(b1 + (size_t)kk * 32)) : w0;
-#pragma GCC unroll 6
-    for (int i = 0; i < CONV_MR; ++i) {
-      if (i < mr) {
-        const __m256i x = bcast_quad(a + (size_t)i * kp + (size_t)kk * 4);
-        acc[i][0] = _mm256_dpbusd_epi32(acc[i][0], x, w0);
-        if (nr > 1) {
-          acc[i][1] = _mm256_dpbusd_epi32(acc[i][1], x, w1);
-        }
-      }
-    }
-  }
+/* acc += the four uint8 x int8 products per int32 lane (no saturation). */
+static inline __attribute__((always_inline)) __m256i conv_mac(__m256i acc, __m256i x, __m256i w) {
+  return _mm256_dpbusd_epi32(acc, x, w);
 }
 
 /* x + 128 as unsigned bytes. */
@@ -234,6 +168,7 @@ static void im2col_row(uint8_t *dst, const nn_conv_params_t *p, const nn_dims_t 
 
 typedef uint8_t conv_a_t; /* A row elements */
 typedef int8_t conv_w_t;  /* packed weights */
+#define CONV_KSTEP 4      /* reduction steps per int32 lane */
 #include "nn_x86_conv_tile.h"
 
 scout_status_t nn_x86v_conv1x1_s8_range(const nn_conv_params_t *params,
@@ -243,16 +178,8 @@ scout_status_t nn_x86v_conv1x1_s8_range(const nn_conv_params_t *params,
                                         const int32_t *bias, const nn_dims_t *output_dims,
                                         int8_t *output, const nn_range_t *range,
                                         const nn_scratch_t *scratch) {
-  if (nn_x86v_conv_packed_size(params, input_dims, filter_dims, output_dims) == 0) {
-    return nn_conv1x1_s8_range(params, quant, input_dims, input, filter_dims, filter, bias,
-                               output_dims, output, range, scratch);
-  }
-  if (nn_conv1x1_s8_prepare(params, input_dims, filter_dims, output_dims) != SCOUT_OK ||
-      !nn_conv_args_valid(quant, input, filter, output, range, output_dims)) {
-    return SCOUT_ERR_ARG;
-  }
-  return conv_run(params, quant, input_dims, input, filter_dims, filter, output_dims, output, range,
-                  1);
+  return x86_conv_entry(1, nn_x86v_conv_packed_size, conv_run, params, quant, input_dims, input,
+                        filter_dims, filter, bias, output_dims, output, range, scratch);
 }
 
 scout_status_t nn_x86v_conv2d_s8_range(const nn_conv_params_t *params,
@@ -262,15 +189,6 @@ scout_status_t nn_x86v_conv2d_s8_range(const nn_conv_params_t *params,
                                        const int32_t *bias, const nn_dims_t *output_dims,
                                        int8_t *output, const nn_range_t *range,
                                        const nn_scratch_t *scratch) {
-  if (nn_x86v_conv_packed_size(params, input_dims, filter_dims, output_dims) == 0) {
-    return nn_conv2d_s8_range(params, quant, input_dims, input, filter_dims, filter, bias,
-                              output_dims, output, range, scratch);
-  }
-  if (!nn_conv_args_valid(quant, input, filter, output, range, output_dims)) {
-    return SCOUT_ERR_ARG;
-  }
-  const int pointwise =
-      filter_dims->h == 1 && filter_dims->w == 1 && params->pad_top == 0 && params->pad_left == 0;
-  return conv_run(params, quant, input_dims, input, filter_dims, filter, output_dims, output, range,
-                  pointwise);
+  return x86_conv_entry(0, nn_x86v_conv_packed_size, conv_run, params, quant, input_dims, input,
+                        filter_dims, filter, bias, output_dims, output, range, scratch);
 }
