@@ -309,24 +309,23 @@ static scout_status_t check_tensor(check_t *c, uint32_t i) {
 // and dtype the op needs, and its rank (0: any).
 static scout_status_t want_tensor(check_t *c, uint32_t li, uint32_t id, const char *role,
                                   uint32_t kind, uint32_t dtype, uint32_t rank) {
-  // The role is text in the middle of the message: it goes into the template.
-  char tmpl[128];
-  nn_msg_t m;
-  nn_msg_init(&m, tmpl, sizeof(tmpl));
-  nn_msg_str(&m, role);
+  const scout_status_t st = SCOUT_ERR_FORMAT;
+  // The role is text in the middle of the message: it is written in several appends (no
+  // template buffer on the loader's stack).
   if (id >= c->h->num_tensors) {
-    nn_msg_str(&m, " tensor id % out of range");
-    return fail_layer(c, li, SCOUT_ERR_FORMAT, tmpl, NUMS(id));
+    (void)fail_layer(c, li, st, role, NO_NUMS);
+    return fail(c, st, " tensor id % out of range", NUMS(id));
   }
   const nn_model_tensor_t *t = &c->t[id];
   if (t->kind == kind && t->dtype == dtype && (rank == 0 || t->rank == rank)) {
     return SCOUT_OK;
   }
-  nn_msg_str(&m, " tensor % has kind %, dtype %, rank %");
-  nn_msg_str(&m, kind == NN_TENSOR_CONSTANT ? ", expected a constant" : ", expected an activation");
-  nn_msg_str(&m, " of dtype %");
-  nn_msg_str(&m, rank != 0 ? " and the rank of the op" : "");
-  return fail_layer(c, li, SCOUT_ERR_FORMAT, tmpl, NUMS(id, t->kind, t->dtype, t->rank, dtype));
+  (void)fail_layer(c, li, st, role, NO_NUMS);
+  (void)fail(c, st, " tensor % has kind %, dtype %, rank %", NUMS(id, t->kind, t->dtype, t->rank));
+  (void)fail(c, st,
+             kind == NN_TENSOR_CONSTANT ? ", expected a constant" : ", expected an activation",
+             NO_NUMS);
+  return fail(c, st, rank != 0 ? " of dtype % and the rank of the op" : " of dtype %", NUMS(dtype));
 }
 
 static scout_status_t check_requant_entries(check_t *c, uint32_t li) {
