@@ -237,6 +237,31 @@ static void send_stop(void) {
   commanderRelaxPriority();
 }
 
+// The scout.start / scout.stop parameters, written by cfclient.
+static void handle_start_stop(void) {
+  if (p_start != 0u) {
+    p_start = 0;
+    if (g_ex.mode == EXPLORE_MODE_IDLE || g_ex.mode == EXPLORE_MODE_LANDED) {
+      // Static: keeps the app task's stack small (the config is ~200 bytes).
+      static explore_config_t c;
+      config_from_params(&c);
+      const char *bad = NULL;
+      // set_config keeps the sensor history: a deck found dead keeps the drone on the ground.
+      if (explore_set_config(&g_ex, &c, &bad) != SCOUT_OK) {
+        DEBUG_PRINT("start refused: bad parameter %s\n", bad != NULL ? bad : "?");
+      } else {
+        g_cfg = c;
+        explore_start(&g_ex);
+        DEBUG_PRINT("start: policy %s\n", explore_policy_name(g_cfg.policy));
+      }
+    }
+  }
+  if (p_stop != 0u) {
+    p_stop = 0;
+    explore_stop(&g_ex);
+  }
+}
+
 void appMain(void) {
   static const char *const names[EXPLORE_TOF_COUNT] = {"front", "back", "left", "right", "up"};
   ranger_t rangers[EXPLORE_TOF_COUNT];
@@ -262,27 +287,7 @@ void appMain(void) {
   while (1) {
     TickType_t period = (TickType_t)((uint64_t)g_cfg.step_period_ms * configTICK_RATE_HZ / 1000u);
     vTaskDelay(period > 0u ? period : 1u);
-    if (p_start != 0u) {
-      p_start = 0;
-      if (g_ex.mode == EXPLORE_MODE_IDLE || g_ex.mode == EXPLORE_MODE_LANDED) {
-        // Static: keeps the app task's stack small (the config is ~200 bytes).
-        static explore_config_t c;
-        config_from_params(&c);
-        const char *bad = NULL;
-        // set_config keeps the sensor history: a deck found dead keeps the drone on the ground.
-        if (explore_set_config(&g_ex, &c, &bad) != SCOUT_OK) {
-          DEBUG_PRINT("start refused: bad parameter %s\n", bad != NULL ? bad : "?");
-        } else {
-          g_cfg = c;
-          explore_start(&g_ex);
-          DEBUG_PRINT("start: policy %s\n", explore_policy_name(g_cfg.policy));
-        }
-      }
-    }
-    if (p_stop != 0u) {
-      p_stop = 0;
-      explore_stop(&g_ex);
-    }
+    handle_start_stop();
 
     explore_input_t in;
     uint32_t t = now_ms();
