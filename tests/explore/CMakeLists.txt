@@ -46,6 +46,9 @@ endif()
 # libFuzzer target (fuzz preset); seeds from make_corpus.py.
 scout_add_fuzzer(fuzz_explore_step SOURCES fuzz_explore_step.c LIBS explore
                  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
+# Poses, UART bytes, packets and boxes into the target map; seeds from make_corpus_target_link.py.
+scout_add_fuzzer(fuzz_target_link SOURCES fuzz_target_link.c LIBS explore
+                 CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus_target_link)
 
 # Regression for the door-frame collision found in the simulator: wall-following and spiral
 # through the corridor's four 1 m doors, seeds 1..5 at 0.5 and 1.0 m/s, without a collision.
