@@ -168,6 +168,30 @@ void test_ssd050_matches_scout_nn() {
 #endif
 }
 
+// The reference path split over 3 host threads and the portable kernels give the same bytes.
+void test_threads_and_kernels_same_bytes() {
+  lcm::LCM lcm("memq://");
+  sim::Gap8NodeConfig cfg;
+  cfg.model_path = std::string(SCOUT_MODELS_DIR) + "/ssd_tiny.bin";
+  cfg.detector.camera_w = 64;
+  cfg.detector.camera_h = 48;
+  cfg.detector.score_threshold = 0;
+  sim::Gap8Node one(lcm, cfg);
+  cfg.threads = 3;
+  cfg.kernels = NN_KERNELS_REF;
+  sim::Gap8Node three(lcm, cfg);
+  scout_lcm::camera_frame_t f;
+  f.time_ms = 1500;  // a heartbeat is due too
+  f.width = 64;
+  f.height = 48;
+  f.size = 64 * 48;
+  f.data = make_frame(64, 48, 9);
+  const scout_lcm::link_bytes_t a = one.process(f), b = three.process(f);
+  UT_CHECK(a.size > static_cast<int>(5 + LINK_STATUS_SIZE));
+  UT_CHECK(a.data == b.data);
+  UT_EQ(a.time_ms, b.time_ms);
+}
+
 bool throws_with(const sim::Gap8NodeConfig &cfg, const std::string &part) {
   lcm::LCM lcm("memq://");
   try {
@@ -220,6 +244,7 @@ void test_bad_frames_and_models() {
 const ut_case_t kCases[] = {
     UT_CASE(test_tiny_model_matches_scout_nn),
     UT_CASE(test_ssd050_matches_scout_nn),
+    UT_CASE(test_threads_and_kernels_same_bytes),
     UT_CASE(test_bad_frames_and_models),
 };
 
