@@ -19,7 +19,7 @@ namespace {
 
 class Stm32InprocNode : public FlightNode {
  public:
-  explicit Stm32InprocNode(FlightContext &ctx) : node_(ctx.bus.lcm()) {}
+  explicit Stm32InprocNode(FlightContext &ctx) : node_(ctx.bus.lcm()) { ctx.stm32 = &node_; }
   uint64_t published() const override { return node_.published(); }
 
  private:

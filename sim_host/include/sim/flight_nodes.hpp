@@ -33,6 +33,7 @@
 namespace sim {
 
 class FlightNode;
+class Stm32Node;
 
 /// Everything the nodes of one flight share. Built before the nodes, destroyed after them.
 struct FlightContext {
@@ -58,6 +59,7 @@ struct FlightContext {
   Metrics metrics;
   Camera camera;
   std::vector<std::unique_ptr<FlightNode>> nodes;  ///< in registration (= phase) order
+  Stm32Node *stm32 = nullptr;  ///< the in-process firmware (cfg.in_process_node), else null
 
   int64_t k = 0;               ///< firmware step index
   int32_t t_ms = 0;            ///< k * period_ms
@@ -90,7 +92,8 @@ class FlightNode {
 /// Registers the nodes of a flight for ctx.cfg, in phase order.
 void flight_add_nodes(FlightContext &ctx);
 
-/// The STM32 firmware in this process (Stm32Node on ctx.bus) when cfg.in_process_node.
+/// The STM32 firmware in this process (Stm32Node on ctx.bus, also ctx.stm32) when
+/// cfg.in_process_node.
 std::unique_ptr<FlightNode> make_stm32_inproc_node(FlightContext &ctx);
 /// The simulator's end of the firmware link: mission handshake, ToF/state/clock out, the
 /// setpoint of every step in (ctx.sp, ctx.cmd), QUIT at the end. Throws LinkError.
