@@ -10,6 +10,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 find_program(LCM_GEN lcm-gen REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 # Debian's libopencv-{core,imgproc,imgcodecs}-dev ship no CMake config and no opencv4.pc.
 find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
@@ -46,10 +47,13 @@ target_link_libraries(scout_lcm INTERFACE PkgConfig::LCM)
 # Models and outputs that do not depend on the firmware.
 add_library(scout_sim_core STATIC src/room.cpp src/world.cpp src/tof.cpp src/estimator.cpp
                                   src/metrics.cpp src/render.cpp src/bus.cpp
-                                  src/camera.cpp)
+                                  src/camera.cpp src/camera_model.cpp src/frame_render.cpp
+                                  src/cmd_frame.cpp src/cmd_dataset.cpp)
+# sqrt without errno lets the per-pixel sensor loop vectorise (the results are identical).
+set_source_files_properties(src/frame_render.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_include_directories(scout_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(scout_sim_core PUBLIC box2d::box2d nlohmann_json::nlohmann_json scout_lcm
-                                            scout_opencv Threads::Threads)
+                                            scout_opencv Threads::Threads Eigen3::Eigen)
 
 # The GAP8 node (gap8_accel's nn_detector on the host engine) and the GAP8 timing model.
 add_library(scout_sim_gap8 STATIC src/gap8_node.cpp src/gap8_timing.cpp)

@@ -140,6 +140,263 @@ bool closed(const std::vector<Vec2> &line) {
          std::fabs(line.front().y - line.back().y) < kTol;
 }
 
+// One parse function per section of the file; each fills its part of the room.
+class RoomReader {
+ public:
+  explicit RoomReader(const std::string &source) : p_(source) { room_.source = source; }
+
+  void top_level(const json &doc) {
+    if (!doc.is_object())
+      p_.fail("(top level)", "must be an object");
+    p_.only_keys(doc, "",
+                 {"name", "bounds", "cell", "walls", "obstacles", "objects", "start", "ceiling_m",
+                  "description", "wall_height_m", "appearance"});
+    room_.name = p_.string(p_.member(doc, "", "name"), "name");
+    if (room_.name.empty())
+      p_.fail("name", "must not be empty");
+  }
+
+  void bounds(const json &doc) {
+    const json &b = p_.array(p_.member(doc, "", "bounds"), "bounds");
+    if (b.size() != 2)
+      p_.fail("bounds", "must be [[xmin, ymin], [xmax, ymax]]");
+    room_.lo = p_.point(b[0], "bounds[0]");
+    room_.hi = p_.point(b[1], "bounds[1]");
+    if (!(room_.hi.x > room_.lo.x) || !(room_.hi.y > room_.lo.y))
+      p_.fail("bounds", "the second corner must be above and right of the first");
+    room_.cell = p_.positive(p_.member(doc, "", "cell"), "cell");
+  }
+
+  void walls(const json &doc) {
+    const json &walls = p_.array(p_.member(doc, "", "walls"), "walls");
+    if (walls.empty())
+      p_.fail("walls", "must hold at least one polyline");
+    for (size_t i = 0; i < walls.size(); ++i)
+      room_.walls.push_back(polyline(walls[i], Parser::at("walls", i)));
+    bool any_closed = false;
+    for (const auto &w : room_.walls)
+      any_closed = any_closed || closed(w);
+    if (!any_closed)
+      p_.fail("walls",
+              "no closed polyline (at least 3 segments, last point = first point): the room "
+              "has no inside");
+  }
+
+  void obstacles(const json &doc) {
+    const json &obs = p_.member(doc, "", "obstacles", false);
+    if (obs.is_null())
+      return;
+    p_.array(obs, "obstacles");
+    for (size_t i = 0; i < obs.size(); ++i) {
+      const std::string path = Parser::at("obstacles", i);
+      p_.need_object(obs[i], path);
+      if (obs[i].size() != 1 || (!obs[i].contains("box") && !obs[i].contains("circle")))
+        p_.fail(path, "must hold exactly one of \"box\" or \"circle\"");
+      room_.obstacles.push_back(obs[i].contains("box")
+                                    ? box(obs[i]["box"], path + ".box")
+                                    : circle(obs[i]["circle"], path + ".circle"));
+    }
+  }
+
+  void objects(const json &doc) {
+    const json &objs = p_.member(doc, "", "objects", false);
+    if (objs.is_null())
+      return;
+    p_.array(objs, "objects");
+    for (size_t i = 0; i < objs.size(); ++i)
+      room_.objects.push_back(object(objs[i], Parser::at("objects", i)));
+  }
+
+  void heights(const json &doc) {
+    const json &ceil = p_.member(doc, "", "ceiling_m", false);
+    if (!ceil.is_null())
+      room_.ceiling_m = p_.positive(ceil, "ceiling_m");
+    const json &wh = p_.member(doc, "", "wall_height_m", false);
+    if (!wh.is_null())
+      room_.wall_height_m = ranged(wh, "wall_height_m", 0.1, 20.0);
+  }
+
+  void appearance(const json &doc) {
+    const json &ap = p_.member(doc, "", "appearance", false);
+    if (ap.is_null())
+      return;
+    p_.need_object(ap, "appearance");
+    p_.only_keys(ap, "appearance", {"floor", "walls", "ceiling", "light", "seed"});
+    Appearance &a = room_.appearance;
+    surface(p_.member(ap, "appearance", "floor", false), "appearance.floor", a.floor);
+    surface(p_.member(ap, "appearance", "walls", false), "appearance.walls", a.walls);
+    surface(p_.member(ap, "appearance", "ceiling", false), "appearance.ceiling", a.ceiling);
+    light(p_.member(ap, "appearance", "light", false), "appearance.light");
+    const json &seed = p_.member(ap, "appearance", "seed", false);
+    if (!seed.is_null())
+      a.seed = static_cast<uint32_t>(ranged(seed, "appearance.seed", 0, 4294967295.0));
+  }
+
+  void start(const json &doc) {
+    const json &st = p_.member(doc, "", "start");
+    p_.need_object(st, "start");
+    p_.only_keys(st, "start", {"pos", "yaw_deg"});
+    room_.start = p_.point(p_.member(st, "start", "pos"), "start.pos");
+    const json &yaw = p_.member(st, "start", "yaw_deg", false);
+    if (!yaw.is_null())
+      room_.start_yaw_deg = p_.number(yaw, "start.yaw_deg");
+  }
+
+  Room finish() {
+    room_finish(room_);
+    if (!room_.free_at(room_.start))
+      p_.fail("start.pos", "lies outside the walls or inside an obstacle");
+    if (room_.clearance(room_.start) < kStartClearance)
+      p_.fail("start.pos", "closer than " + num(kStartClearance) + " m to a wall or obstacle");
+    return std::move(room_);
+  }
+
+ private:
+  void in_bounds(Vec2 v, const std::string &path) const {
+    if (v.x < room_.lo.x - kTol || v.x > room_.hi.x + kTol || v.y < room_.lo.y - kTol ||
+        v.y > room_.hi.y + kTol)
+      p_.fail(path, "(" + num(v.x) + ", " + num(v.y) + ") lies outside the bounds");
+  }
+
+  double ranged(const json &v, const std::string &path, double lo, double hi) const {
+    const double d = p_.number(v, path);
+    if (d < lo || d > hi)
+      p_.fail(path, "must lie in [" + num(lo) + ", " + num(hi) + "] (got " + num(d) + ")");
+    return d;
+  }
+
+  std::vector<Vec2> polyline(const json &v, const std::string &path) const {
+    const json &line = p_.array(v, path);
+    if (line.size() < 2)
+      p_.fail(path, "a polyline needs at least 2 points");
+    std::vector<Vec2> pts;
+    for (size_t k = 0; k < line.size(); ++k) {
+      const std::string pp = Parser::at(path, k);
+      Vec2 q = p_.point(line[k], pp);
+      in_bounds(q, pp);
+      if (!pts.empty() && std::hypot(q.x - pts.back().x, q.y - pts.back().y) < 1e-3)
+        p_.fail(pp, "repeats the previous point (zero-length segment)");
+      pts.push_back(q);
+    }
+    return pts;
+  }
+
+  void obstacle_height(const json &v, const std::string &path, Obstacle &o) const {
+    const json &h = p_.member(v, path, "height_m", false);
+    if (!h.is_null())
+      o.height_m = ranged(h, path + ".height_m", 0.01, 20.0);
+  }
+
+  Obstacle box(const json &bx, const std::string &bp) const {
+    p_.need_object(bx, bp);
+    p_.only_keys(bx, bp, {"center", "size", "angle_deg", "height_m"});
+    Obstacle o;
+    o.kind = Obstacle::Kind::kBox;
+    o.center = p_.point(p_.member(bx, bp, "center"), bp + ".center");
+    o.size = p_.point(p_.member(bx, bp, "size"), bp + ".size");
+    if (!(o.size.x > 0) || !(o.size.y > 0))
+      p_.fail(bp + ".size", "both sides must be > 0");
+    const json &ang = p_.member(bx, bp, "angle_deg", false);
+    if (!ang.is_null())
+      o.angle_deg = p_.number(ang, bp + ".angle_deg");
+    for (const Vec2 &c : o.corners())
+      in_bounds(c, bp);
+    obstacle_height(bx, bp, o);
+    return o;
+  }
+
+  Obstacle circle(const json &ci, const std::string &cp) const {
+    p_.need_object(ci, cp);
+    p_.only_keys(ci, cp, {"center", "radius", "height_m"});
+    Obstacle o;
+    o.kind = Obstacle::Kind::kCircle;
+    o.center = p_.point(p_.member(ci, cp, "center"), cp + ".center");
+    o.radius = p_.positive(p_.member(ci, cp, "radius"), cp + ".radius");
+    in_bounds({o.center.x - o.radius, o.center.y - o.radius}, cp);
+    in_bounds({o.center.x + o.radius, o.center.y + o.radius}, cp);
+    obstacle_height(ci, cp, o);
+    return o;
+  }
+
+  RoomObject object(const json &v, const std::string &path) const {
+    p_.need_object(v, path);
+    p_.only_keys(v, path, {"class", "pos", "height_m", "diameter_m"});
+    RoomObject o;
+    o.cls = p_.string(p_.member(v, path, "class"), path + ".class");
+    if (o.cls != "bottle" && o.cls != "tin_can")
+      p_.fail(path + ".class", "must be \"bottle\" or \"tin_can\" (got \"" + o.cls + "\")");
+    o.pos = p_.point(p_.member(v, path, "pos"), path + ".pos");
+    in_bounds(o.pos, path + ".pos");
+    const json &h = p_.member(v, path, "height_m", false);
+    if (!h.is_null())
+      o.height_m = ranged(h, path + ".height_m", 0.02, 2.0);
+    const json &d = p_.member(v, path, "diameter_m", false);
+    if (!d.is_null())
+      o.diameter_m = ranged(d, path + ".diameter_m", 0.01, 1.0);
+    return o;
+  }
+
+  static bool texture_of(const std::string &name, Surface::Texture &t) {
+    static const std::pair<const char *, Surface::Texture> kNames[] = {
+        {"plain", Surface::Texture::kPlain},
+        {"noise", Surface::Texture::kNoise},
+        {"tiles", Surface::Texture::kTiles},
+        {"planks", Surface::Texture::kPlanks}};
+    for (const auto &n : kNames)
+      if (name == n.first) {
+        t = n.second;
+        return true;
+      }
+    return false;
+  }
+
+  void surface(const json &v, const std::string &path, Surface &s) const {
+    if (v.is_null())
+      return;
+    p_.need_object(v, path);
+    p_.only_keys(v, path, {"texture", "brightness", "contrast", "scale_m"});
+    const json &tex = p_.member(v, path, "texture", false);
+    if (!tex.is_null()) {
+      const std::string name = p_.string(tex, path + ".texture");
+      if (!texture_of(name, s.texture))
+        p_.fail(path + ".texture",
+                "must be \"plain\", \"noise\", \"tiles\" or \"planks\" (got \"" + name + "\")");
+    }
+    const json &b = p_.member(v, path, "brightness", false);
+    if (!b.is_null())
+      s.brightness = ranged(b, path + ".brightness", 0.0, 1.0);
+    const json &c = p_.member(v, path, "contrast", false);
+    if (!c.is_null())
+      s.contrast = ranged(c, path + ".contrast", 0.0, 1.0);
+    const json &sc = p_.member(v, path, "scale_m", false);
+    if (!sc.is_null())
+      s.scale_m = ranged(sc, path + ".scale_m", 0.01, 10.0);
+  }
+
+  void light(const json &v, const std::string &path) {
+    if (v.is_null())
+      return;
+    p_.need_object(v, path);
+    p_.only_keys(v, path, {"level", "falloff", "pos"});
+    Appearance &a = room_.appearance;
+    const json &lv = p_.member(v, path, "level", false);
+    if (!lv.is_null())
+      a.light_level = ranged(lv, path + ".level", 0.05, 5.0);
+    const json &fo = p_.member(v, path, "falloff", false);
+    if (!fo.is_null())
+      a.light_falloff = ranged(fo, path + ".falloff", 0.0, 1.0);
+    const json &pos = p_.member(v, path, "pos", false);
+    if (!pos.is_null()) {
+      a.light_pos = p_.point(pos, path + ".pos");
+      in_bounds(a.light_pos, path + ".pos");
+      a.light_at_center = false;
+    }
+  }
+
+  Parser p_;
+  Room room_;
+};
+
 }  // namespace
 
 bool Obstacle::contains(Vec2 p) const {
@@ -165,6 +422,12 @@ std::vector<Vec2> Obstacle::corners() const {
   for (int i = 0; i < 4; ++i)
     out.push_back({center.x + c * lx[i] - s * ly[i], center.y + s * lx[i] + c * ly[i]});
   return out;
+}
+
+double Room::wall_height() const {
+  if (wall_height_m > 0)
+    return wall_height_m;
+  return ceiling_m > 0 ? ceiling_m : 2.5;
 }
 
 int Room::cell_of(Vec2 p) const {
@@ -243,140 +506,22 @@ void room_finish(Room &room) {
 }
 
 Room room_parse(const std::string &json_text, const std::string &source) {
-  Parser p(source);
   json doc;
   try {
     doc = json::parse(json_text);
   } catch (const json::parse_error &e) {
     throw RoomError(source + ": invalid JSON: " + e.what());
   }
-  if (!doc.is_object())
-    p.fail("(top level)", "must be an object");
-  p.only_keys(doc, "",
-              {"name", "bounds", "cell", "walls", "obstacles", "objects", "start", "ceiling_m",
-               "description"});
-  Room room;
-  room.source = source;
-  room.name = p.string(p.member(doc, "", "name"), "name");
-  if (room.name.empty())
-    p.fail("name", "must not be empty");
-
-  const json &b = p.array(p.member(doc, "", "bounds"), "bounds");
-  if (b.size() != 2)
-    p.fail("bounds", "must be [[xmin, ymin], [xmax, ymax]]");
-  room.lo = p.point(b[0], "bounds[0]");
-  room.hi = p.point(b[1], "bounds[1]");
-  if (!(room.hi.x > room.lo.x) || !(room.hi.y > room.lo.y))
-    p.fail("bounds", "the second corner must be above and right of the first");
-  room.cell = p.positive(p.member(doc, "", "cell"), "cell");
-
-  auto in_bounds = [&](Vec2 v, const std::string &path) {
-    if (v.x < room.lo.x - kTol || v.x > room.hi.x + kTol || v.y < room.lo.y - kTol ||
-        v.y > room.hi.y + kTol)
-      p.fail(path, "(" + num(v.x) + ", " + num(v.y) + ") lies outside the bounds");
-  };
-
-  const json &walls = p.array(p.member(doc, "", "walls"), "walls");
-  if (walls.empty())
-    p.fail("walls", "must hold at least one polyline");
-  for (size_t i = 0; i < walls.size(); ++i) {
-    const std::string path = Parser::at("walls", i);
-    const json &line = p.array(walls[i], path);
-    if (line.size() < 2)
-      p.fail(path, "a polyline needs at least 2 points");
-    std::vector<Vec2> pts;
-    for (size_t k = 0; k < line.size(); ++k) {
-      const std::string pp = Parser::at(path, k);
-      Vec2 v = p.point(line[k], pp);
-      in_bounds(v, pp);
-      if (!pts.empty() && std::hypot(v.x - pts.back().x, v.y - pts.back().y) < 1e-3)
-        p.fail(pp, "repeats the previous point (zero-length segment)");
-      pts.push_back(v);
-    }
-    room.walls.push_back(std::move(pts));
-  }
-  bool any_closed = false;
-  for (const auto &w : room.walls)
-    any_closed = any_closed || closed(w);
-  if (!any_closed)
-    p.fail("walls",
-           "no closed polyline (at least 3 segments, last point = first point): the room "
-           "has no inside");
-
-  const json &obs = p.member(doc, "", "obstacles", false);
-  if (!obs.is_null()) {
-    p.array(obs, "obstacles");
-    for (size_t i = 0; i < obs.size(); ++i) {
-      const std::string path = Parser::at("obstacles", i);
-      p.need_object(obs[i], path);
-      if (obs[i].size() != 1 || (!obs[i].contains("box") && !obs[i].contains("circle")))
-        p.fail(path, "must hold exactly one of \"box\" or \"circle\"");
-      Obstacle o;
-      if (obs[i].contains("box")) {
-        const std::string bp = path + ".box";
-        const json &bx = obs[i]["box"];
-        p.need_object(bx, bp);
-        p.only_keys(bx, bp, {"center", "size", "angle_deg"});
-        o.kind = Obstacle::Kind::kBox;
-        o.center = p.point(p.member(bx, bp, "center"), bp + ".center");
-        o.size = p.point(p.member(bx, bp, "size"), bp + ".size");
-        if (!(o.size.x > 0) || !(o.size.y > 0))
-          p.fail(bp + ".size", "both sides must be > 0");
-        const json &ang = p.member(bx, bp, "angle_deg", false);
-        if (!ang.is_null())
-          o.angle_deg = p.number(ang, bp + ".angle_deg");
-        for (const Vec2 &c : o.corners())
-          in_bounds(c, bp);
-      } else {
-        const std::string cp = path + ".circle";
-        const json &ci = obs[i]["circle"];
-        p.need_object(ci, cp);
-        p.only_keys(ci, cp, {"center", "radius"});
-        o.kind = Obstacle::Kind::kCircle;
-        o.center = p.point(p.member(ci, cp, "center"), cp + ".center");
-        o.radius = p.positive(p.member(ci, cp, "radius"), cp + ".radius");
-        in_bounds({o.center.x - o.radius, o.center.y - o.radius}, cp);
-        in_bounds({o.center.x + o.radius, o.center.y + o.radius}, cp);
-      }
-      room.obstacles.push_back(o);
-    }
-  }
-
-  const json &objs = p.member(doc, "", "objects", false);
-  if (!objs.is_null()) {
-    p.array(objs, "objects");
-    for (size_t i = 0; i < objs.size(); ++i) {
-      const std::string path = Parser::at("objects", i);
-      p.need_object(objs[i], path);
-      p.only_keys(objs[i], path, {"class", "pos"});
-      RoomObject o;
-      o.cls = p.string(p.member(objs[i], path, "class"), path + ".class");
-      if (o.cls != "bottle" && o.cls != "tin_can")
-        p.fail(path + ".class", "must be \"bottle\" or \"tin_can\" (got \"" + o.cls + "\")");
-      o.pos = p.point(p.member(objs[i], path, "pos"), path + ".pos");
-      in_bounds(o.pos, path + ".pos");
-      room.objects.push_back(o);
-    }
-  }
-
-  const json &ceil = p.member(doc, "", "ceiling_m", false);
-  if (!ceil.is_null())
-    room.ceiling_m = p.positive(ceil, "ceiling_m");
-
-  const json &st = p.member(doc, "", "start");
-  p.need_object(st, "start");
-  p.only_keys(st, "start", {"pos", "yaw_deg"});
-  room.start = p.point(p.member(st, "start", "pos"), "start.pos");
-  const json &yaw = p.member(st, "start", "yaw_deg", false);
-  if (!yaw.is_null())
-    room.start_yaw_deg = p.number(yaw, "start.yaw_deg");
-
-  room_finish(room);
-  if (!room.free_at(room.start))
-    p.fail("start.pos", "lies outside the walls or inside an obstacle");
-  if (room.clearance(room.start) < kStartClearance)
-    p.fail("start.pos", "closer than " + num(kStartClearance) + " m to a wall or obstacle");
-  return room;
+  RoomReader r(source);
+  r.top_level(doc);
+  r.bounds(doc);
+  r.walls(doc);
+  r.obstacles(doc);
+  r.objects(doc);
+  r.heights(doc);
+  r.appearance(doc);
+  r.start(doc);
+  return r.finish();
 }
 
 Room room_load(const std::string &path) {
