@@ -5,7 +5,7 @@ if(NOT SCOUT_PLATFORM STREQUAL "host" OR NOT TARGET scout_sim_core)
 endif()
 
 set(rooms ${SCOUT_ROOT}/rooms)
-foreach(t room models camera_model camera_render)
+foreach(t room models camera_model camera_render camera_source)
   scout_add_unit_test(sim_${t} SOURCES test_${t}.cpp LIBS scout_sim_core PLATFORMS host TIMEOUT 120)
   target_compile_definitions(sim_${t} PRIVATE SCOUT_ROOMS_DIR="${rooms}")
   set_tests_properties(sim_${t} PROPERTIES LABELS "unit;host;sim")
