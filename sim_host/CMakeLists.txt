@@ -14,13 +14,13 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 # Debian's libopencv-{core,imgproc,imgcodecs}-dev ship no CMake config and no opencv4.pc.
 find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
-foreach(m core imgproc imgcodecs)
+foreach(m core imgproc imgcodecs videoio)
   find_library(OPENCV_${m}_LIB opencv_${m} REQUIRED)
 endforeach()
 add_library(scout_opencv INTERFACE)
 target_include_directories(scout_opencv SYSTEM INTERFACE ${OPENCV_INCLUDE_DIR})
-target_link_libraries(scout_opencv INTERFACE ${OPENCV_imgcodecs_LIB} ${OPENCV_imgproc_LIB}
-                                             ${OPENCV_core_LIB})
+target_link_libraries(scout_opencv INTERFACE ${OPENCV_videoio_LIB} ${OPENCV_imgcodecs_LIB}
+                                             ${OPENCV_imgproc_LIB} ${OPENCV_core_LIB})
 
 # LCM message types -> C++ headers at build time.
 set(lcm_types mission_t sim_clock_t tof_t state_t setpoint_t camera_frame_t link_bytes_t)
@@ -47,13 +47,16 @@ target_link_libraries(scout_lcm INTERFACE PkgConfig::LCM)
 # Models and outputs that do not depend on the firmware.
 add_library(scout_sim_core STATIC src/room.cpp src/world.cpp src/tof.cpp src/estimator.cpp
                                   src/metrics.cpp src/render.cpp src/bus.cpp
+                                  src/quad_model.cpp src/cf_controller.cpp src/flow_deck.cpp
+                                  src/quad_steps.cpp
                                   src/camera.cpp src/camera_model.cpp src/frame_render.cpp
                                   src/cmd_frame.cpp src/cmd_dataset.cpp src/frame_source.cpp)
 # sqrt without errno lets the per-pixel sensor loop vectorise (the results are identical).
 set_source_files_properties(src/frame_render.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_include_directories(scout_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(scout_sim_core PUBLIC box2d::box2d nlohmann_json::nlohmann_json scout_lcm
-                                            scout_opencv Threads::Threads Eigen3::Eigen)
+                                            scout_opencv Threads::Threads Eigen3::Eigen
+                                            scout_common)
 
 # The GAP8 node (gap8_accel's nn_detector on the host engine) and the GAP8 timing model.
 add_library(scout_sim_gap8 STATIC src/gap8_node.cpp src/gap8_timing.cpp)
@@ -67,10 +70,13 @@ endif()
 
 # The firmware node and the lockstep flight loop: the exploration library runs unchanged.
 add_library(scout_sim STATIC src/stm32_node.cpp src/flight.cpp src/flight_nodes.cpp
-                             src/flight_link.cpp src/sweep.cpp src/report.cpp)
-target_link_libraries(scout_sim PUBLIC scout_sim_core explore)
+                             src/flight_link.cpp src/flight_detector.cpp src/flight_media.cpp
+                             src/detection.cpp src/sweep.cpp src/report.cpp)
+target_link_libraries(scout_sim PUBLIC scout_sim_core scout_sim_gap8 explore)
 
 add_executable(scout-sim src/main_sim.cpp)
 target_link_libraries(scout-sim PRIVATE scout_sim)
+add_executable(scout-sim-steps src/main_steps.cpp)
+target_link_libraries(scout-sim-steps PRIVATE scout_sim_core)
 add_executable(scout-stm32-node src/main_stm32_node.cpp)
 target_link_libraries(scout-stm32-node PRIVATE scout_sim)

@@ -1,6 +1,8 @@
 // The flight context, the simulator-side nodes (physics, camera, recorder) and the node list.
 #include "sim/flight_nodes.hpp"
 
+#include "sim/flight_detector.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -92,7 +94,7 @@ FlightContext::FlightContext(const Room &room_, const FlightConfig &cfg_, int po
       dt_s(period_ms / 1000.0 / substeps),
       max_steps(static_cast<int64_t>(
           std::ceil((cfg_.duration_s + cfg_.landing_grace_s) * 1000.0 / period_ms))),
-      world(room_, cfg_.drone),
+      world(room_, cfg_.drone, cfg_.seed),
       tof(cfg_.tof, cfg_.seed),
       est(cfg_.drift, cfg_.seed),
       metrics(room_, cfg_.drone.radius_m),
@@ -131,6 +133,8 @@ void flight_add_nodes(FlightContext &ctx) {
     ctx.add(make_recorder_node());  // step: reads ctx.sp, so after the link
   ctx.add(make_physics_node());
   ctx.add(make_camera_node());
+  if (auto detector = make_detector_node(ctx))  // after_physics: frames due by the step's end
+    ctx.add(std::move(detector));
 }
 
 }  // namespace sim

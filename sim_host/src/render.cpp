@@ -13,12 +13,13 @@ namespace sim {
 namespace {
 
 constexpr int kMargin = 40;
+constexpr double kPi = 3.14159265358979323846;
 constexpr int kTop = 36;
 const cv::Scalar kWall(255, 255, 255);
 const cv::Scalar kText(230, 230, 230);
 const cv::Scalar kBg(40, 40, 40);
 
-struct Frame {
+struct Plot {
   const Room &room;
   double scale;  // px per m
   cv::Point px(Vec2 p) const {
@@ -45,7 +46,7 @@ cv::Scalar ramp(double t) {
   return cv::Scalar(b, g, r);
 }
 
-void draw_room(cv::Mat &img, const Frame &f, bool objects,
+void draw_room(cv::Mat &img, const Plot &f, bool objects,
                const std::vector<double> *seen = nullptr) {
   for (const auto &line : f.room.walls)
     for (size_t i = 1; i < line.size(); ++i)
@@ -97,7 +98,7 @@ void text(cv::Mat &img, const std::string &s, cv::Point at, double size = 0.5,
 
 void render_heatmap(const Room &room, const std::vector<double> &occupancy,
                     const std::string &title, const std::string &path) {
-  const Frame f{room, scale_for(room)};
+  const Plot f{room, scale_for(room)};
   const int w = kMargin * 2 + static_cast<int>(std::lround((room.hi.x - room.lo.x) * f.scale)) + 70;
   const int h = kTop + kMargin + static_cast<int>(std::lround((room.hi.y - room.lo.y) * f.scale));
   cv::Mat img(h, w, CV_8UC3, kBg);
@@ -132,7 +133,7 @@ void render_heatmap(const Room &room, const std::vector<double> &occupancy,
 void render_trajectory(const Room &room, const std::vector<TrajRow> &traj,
                        const std::vector<double> &first_seen, const std::string &title,
                        const std::string &path) {
-  const Frame f{room, scale_for(room)};
+  const Plot f{room, scale_for(room)};
   const int w = kMargin * 2 + static_cast<int>(std::lround((room.hi.x - room.lo.x) * f.scale));
   const int h = kTop + kMargin + static_cast<int>(std::lround((room.hi.y - room.lo.y) * f.scale));
   cv::Mat img(h, w, CV_8UC3, cv::Scalar(20, 20, 20));
@@ -156,6 +157,34 @@ void render_trajectory(const Room &room, const std::vector<TrajRow> &traj,
   cv::drawMarker(img, s, cv::Scalar(255, 255, 0), cv::MARKER_TRIANGLE_UP, 14, 2);
   text(img, title, {kMargin, 24});
   save(img, path);
+}
+
+cv::Mat render_top_view(const Room &room, const std::vector<TrajRow> &traj, size_t rows,
+                        const TrajRow &now, double fov_deg, const std::vector<double> &found,
+                        const std::vector<TargetReport> &targets, int height) {
+  const Plot f{room, scale_for(room)};
+  const int w = kMargin * 2 + static_cast<int>(std::lround((room.hi.x - room.lo.x) * f.scale));
+  const int h = kTop + kMargin + static_cast<int>(std::lround((room.hi.y - room.lo.y) * f.scale));
+  cv::Mat img(h, w, CV_8UC3, cv::Scalar(20, 20, 20));
+  draw_room(img, f, true, &found);
+  rows = std::min(rows, traj.size());
+  for (size_t i = 1; i < rows; ++i)
+    cv::line(img, f.px({traj[i - 1].x, traj[i - 1].y}), f.px({traj[i].x, traj[i].y}),
+             cv::Scalar(200, 140, 60), 1, cv::LINE_AA);
+  const double yaw = now.yaw * kPi / 180.0, half = fov_deg * kPi / 360.0, reach = 1.5;
+  const cv::Point c = f.px({now.x, now.y});
+  for (double a : {yaw - half, yaw + half})
+    cv::line(img, c, f.px({now.x + reach * std::cos(a), now.y + reach * std::sin(a)}),
+             cv::Scalar(120, 120, 120), 1, cv::LINE_AA);
+  cv::circle(img, c, 6, cv::Scalar(255, 255, 0), cv::FILLED, cv::LINE_AA);
+  for (const TargetReport &t : targets)
+    cv::drawMarker(img, f.px({t.x, t.y}), cv::Scalar(60, 60, 255), cv::MARKER_CROSS, 14, 2);
+  char title[64];
+  std::snprintf(title, sizeof title, "t = %.1f s", now.t);
+  text(img, title, {kMargin, 24});
+  cv::Mat out;
+  cv::resize(img, out, cv::Size(std::max(1, w * height / h), height), 0, 0, cv::INTER_AREA);
+  return out;
 }
 
 void render_side_by_side(const std::vector<std::string> &inputs, const std::string &path) {

@@ -17,6 +17,38 @@ char *put(char *p, long v) {
   return std::to_chars(p, p + 24, v).ptr;
 }
 
+// The closed loop's figures (FlightResult::detection); a never-found object is null.
+void summary_detection(nlohmann::ordered_json &j, const FlightConfig &cfg,
+                       const DetectionResult &d) {
+  j["detector"] = d.detector;
+  if (d.detector == "cnn")
+    j["model"] = cfg.detector.model_path;
+  j["score_threshold"] = cfg.detector.score_threshold;
+  j["frames_processed"] = d.frames_processed;
+  j["objects_found"] = d.objects_found;
+  j["detection_rate"] = d.objects_total > 0 ? double(d.objects_found) / d.objects_total : 0.0;
+  nlohmann::ordered_json first = nlohmann::ordered_json::array();
+  for (double t : d.first_detection_s)
+    first.push_back(t >= 0 ? nlohmann::ordered_json(t) : nlohmann::ordered_json());
+  j["first_detection_s"] = first;
+  j["false_positives"] = d.false_positives;
+  j["link_frames_ok"] = d.link_frames_ok;
+  j["link_frames_dropped"] = d.link_frames_dropped;
+  nlohmann::ordered_json targets = nlohmann::ordered_json::array();
+  for (const TargetReport &t : d.targets) {
+    nlohmann::ordered_json o;
+    o["class"] = t.cls;
+    o["x"] = t.x;
+    o["y"] = t.y;
+    o["sightings"] = t.sightings;
+    o["error_m"] = t.error_m >= 0 ? nlohmann::ordered_json(t.error_m) : nlohmann::ordered_json();
+    targets.push_back(o);
+  }
+  j["targets"] = targets;
+  j["render_ms"] = d.render_ms;
+  j["detect_ms"] = d.detect_ms;
+}
+
 }  // namespace
 
 void report_summary(const std::string &path, const Room &room, const FlightConfig &cfg,
@@ -43,11 +75,14 @@ void report_summary(const std::string &path, const Room &room, const FlightConfi
   j["objects_total"] = room.objects.size();
   j["objects_in_view"] = res.objects_seen;
   j["objects_first_in_view_s"] = res.objects_first_seen_s;
+  if (cfg.detector.kind != "none")
+    summary_detection(j, cfg, res.detection);
   j["landed"] = res.landed;
   j["steps"] = res.steps;
   j["lcm"] = cfg.lcm_url;
   j["tof_rate_hz"] = cfg.tof.rate_hz;
   j["drift"] = cfg.drift.enabled;
+  j["drone"] = drone_model_name(cfg.drone.model);
   std::ofstream out(path);
   out << j.dump(2) << "\n";
   if (!out)

@@ -22,6 +22,8 @@ void Stm32Node::reset_targets() {
   target_map_init(&map_, &cfg);
   target_link_init(&link_);
   link_chunks_ = link_bytes_ = link_bad_chunks_ = 0;
+  in_flight_.clear();
+  clock_ms_ = -1;
 }
 
 std::vector<target_map_target_t> Stm32Node::targets() const {
@@ -67,8 +69,24 @@ void Stm32Node::on_link(const void *data, int size) {
   }
   ++link_chunks_;
   link_bytes_ += m.data.size();
-  // time_ms is when the last byte reached the STM32, on the mission clock the steps run on.
+  // time_ms is when the last byte reaches the STM32, on the mission clock the steps run on:
+  // a chunk still on the wire waits for the first clock step at or after it.
+  if (m.time_ms > clock_ms_)
+    in_flight_.push_back(std::move(m));
+  else
+    feed_link(m);
+}
+
+void Stm32Node::feed_link(const scout_lcm::link_bytes_t &m) {
   target_link_feed(&link_, &map_, m.data.data(), m.data.size(), static_cast<uint32_t>(m.time_ms));
+}
+
+void Stm32Node::deliver_link(int32_t now_ms) {
+  clock_ms_ = now_ms;
+  while (!in_flight_.empty() && in_flight_.front().time_ms <= now_ms) {
+    feed_link(in_flight_.front());
+    in_flight_.pop_front();
+  }
 }
 
 Stm32Node::~Stm32Node() {
@@ -143,6 +161,7 @@ void Stm32Node::on_clock(const void *data, int size) {
   scout_lcm::sim_clock_t clk;
   if (clk.decode(data, 0, size) < 0 || !running_)
     return;
+  deliver_link(clk.time_ms);
   explore_input_t in;
   std::memset(&in, 0, sizeof in);
   for (int i = 0; i < EXPLORE_TOF_COUNT; ++i) {

@@ -10,7 +10,7 @@ PACKAGES=(
   qemu-system-arm qemu-user
   clang clang-format libclang-rt-14-dev
   libbox2d-dev liblcm-dev liblcm-bin libglib2.0-dev libeigen3-dev nlohmann-json3-dev
-  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
   iproute2
 )
 

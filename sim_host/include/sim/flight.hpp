@@ -10,12 +10,28 @@
 #include <vector>
 
 #include "sim/camera.hpp"
+#include "sim/camera_model.hpp"
+#include "sim/detection.hpp"
 #include "sim/estimator.hpp"
 #include "sim/room.hpp"
 #include "sim/tof.hpp"
 #include "sim/world.hpp"
 
 namespace sim {
+
+/// The closed loop (detection.hpp, flight_detector.cpp): which detector looks at the AI-deck
+/// camera's frames, and what is kept of them.
+struct DetectorConfig {
+  std::string kind = "none";     ///< none (geometric view only) | oracle | cnn
+  std::string model_path;        ///< cnn: scout model file (.bin)
+  int model_id = 0;              ///< cnn: link model id (0 SSD 1.0, 1 0.75, 2 0.5): timing row
+  OracleParams oracle;           ///< oracle: detection model
+  float score_threshold = 0.3f;  ///< an object is found by a detection scored at least this
+  CameraRigParams rig;           ///< the AI-deck camera
+  std::string frames_dir;        ///< "" or a folder for every processed frame with its boxes
+  std::string video_path;        ///< "" or an .mp4: top view and camera view side by side
+  std::string samples_path;      ///< "" or detector_samples.csv (per object per frame)
+};
 
 struct FlightConfig {
   std::string policy = "random";  ///< random | wall | spiral | rotate
@@ -36,6 +52,30 @@ struct FlightConfig {
   TofParams tof;
   DriftParams drift;
   CameraParams camera;
+  DetectorConfig detector;  ///< the closed loop: camera frames -> detector -> STM32
+};
+
+/// A target of the STM32's map at the end of the flight, against the room's objects.
+struct TargetReport {
+  std::string cls;
+  double x = 0, y = 0;
+  int sightings = 0;
+  double error_m = -1;  ///< to the nearest true object of its class; negative: none in the room
+};
+
+/// What the closed loop found.
+struct DetectionResult {
+  std::string detector = "none";
+  int frames_processed = 0;  ///< frames whose detections came back over the link
+  int objects_found = 0;
+  int objects_total = 0;
+  std::vector<double> first_detection_s;  ///< per room object, s; negative = never
+  int false_positives = 0;
+  uint32_t link_frames_ok = 0;       ///< link frames the STM32 decoded
+  uint32_t link_frames_dropped = 0;  ///< corrupted or undecodable chunks and frames
+  std::vector<TargetReport> targets;
+  double render_ms = 0;  ///< wall time spent rendering frames
+  double detect_ms = 0;  ///< wall time spent in the detector
 };
 
 /// One row of trajectory.csv (one per firmware step).
@@ -60,6 +100,7 @@ struct FlightResult {
   int objects_seen = 0;                      ///< room objects in the camera's view at least once
   std::vector<double> objects_first_seen_s;  ///< per object, s; negative = never
   std::vector<TrajRow> trajectory;
+  DetectionResult detection;  ///< closed loop (detector != none)
 };
 
 /// Policy name -> explore_policy_id_t, -1 when unknown.

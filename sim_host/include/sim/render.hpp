@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core.hpp>
+
 #include "sim/flight.hpp"
 #include "sim/room.hpp"
 
@@ -23,6 +25,13 @@ void render_heatmap(const Room &room, const std::vector<double> &occupancy,
 void render_trajectory(const Room &room, const std::vector<TrajRow> &traj,
                        const std::vector<double> &first_seen, const std::string &title,
                        const std::string &path);
+
+/// Top view of a flight in progress (the video's left half): the room, the path flown so far
+/// (traj[0..rows)), the drone and its camera's field of view at `now`, the room's objects
+/// (filled once found, found[i] >= 0) and the STM32's targets (crosses). `height` in pixels.
+cv::Mat render_top_view(const Room &room, const std::vector<TrajRow> &traj, size_t rows,
+                        const TrajRow &now, double fov_deg, const std::vector<double> &found,
+                        const std::vector<TargetReport> &targets, int height);
 
 /// Writes the PNG files `inputs` side by side (same height) into `path` (Fig. 6 as one picture).
 void render_side_by_side(const std::vector<std::string> &inputs, const std::string &path);

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "explore/target_link.h"
 #include "explore/target_map.h"
 #include "sim/explore_api.hpp"
+#include "scout_lcm/link_bytes_t.hpp"
 #include "scout_lcm/mission_t.hpp"
 #include "scout_lcm/setpoint_t.hpp"
 #include "scout_lcm/sim_clock_t.hpp"
@@ -100,6 +102,11 @@ class Stm32Node {
   target_map_t map_{};
   target_link_t link_{};
   uint64_t link_chunks_ = 0, link_bytes_ = 0, link_bad_chunks_ = 0;
+  /// Chunks still on the wire: their last byte arrives after the latest clock step.
+  std::deque<scout_lcm::link_bytes_t> in_flight_;
+  int32_t clock_ms_ = -1;  ///< time of the latest clock step
+  void feed_link(const scout_lcm::link_bytes_t &m);
+  void deliver_link(int32_t now_ms);
 };
 
 }  // namespace sim
