@@ -8,6 +8,12 @@ namespace sim {
 Estimator::Estimator(const DriftParams &params, uint64_t seed) : p_(params), rng_(seed, 0xE57) {}
 
 void Estimator::update(const Truth &t, double dt) {
+  if (t.has_onboard) {
+    // The Crazyflie model carries the Flow deck's own estimate; its drift is the sensors'.
+    est_ = Estimate{t.est_x, t.est_y, t.est_z, t.est_yaw_deg, t.est_vx, t.est_vy};
+    init_ = true;
+    return;
+  }
   if (!p_.enabled || !init_) {
     est_ = Estimate{t.x, t.y, t.z, t.yaw_deg, t.vx, t.vy};
     init_ = true;

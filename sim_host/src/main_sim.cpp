@@ -37,7 +37,7 @@ constexpr const char *kUsage =
     "  scout-sim check-room FILE...\n"
     "  scout-sim help\n"
     "model options: [--tof-rate HZ] [--tof-latency MS] [--tof-rays N] [--drift]\n"
-    "               [--drone-tau S] [--drone-accel M/S2]\n"
+    "               [--drone-tau S] [--drone-accel M/S2] [--drone first-order|crazyflie]\n"
     "defaults: --room rooms/paper.json --policy random --speed 0.5 --duration 180 --seed 1\n"
     "          --out sim-out (run) / sweep-out (sweep) --lcm memq --policies all\n"
     "          --speeds 0.1,0.5,1.0 --runs 5 --jobs 2 --tof-rate 20 --tof-latency 20\n"
@@ -155,6 +155,9 @@ void common_flight(const Args &a, sim::FlightConfig &fc) {
   fc.drone.tau_xy_s = a.num("--drone-tau", fc.drone.tau_xy_s, 0.02, 2.0);
   fc.drone.accel_max_mps2 = a.num("--drone-accel", fc.drone.accel_max_mps2, 0.1, 20.0);
   fc.drift.enabled = a.flag("--drift");
+  const std::string drone = a.str("--drone", sim::drone_model_name(fc.drone.model));
+  if (!sim::drone_model_parse(drone, &fc.drone.model))
+    throw UsageError("--drone: \"" + drone + "\" is not first-order or crazyflie");
 }
 
 void check_policy(const std::string &p) {
@@ -303,9 +306,9 @@ int cmd_check(const Args &a) {
 
 // Value options and flags every flight command takes.
 const std::set<std::string> &flight_values() {
-  static const std::set<std::string> v = {"--room",     "--duration",  "--seed",
-                                          "--out",      "--tof-rate",  "--tof-latency",
-                                          "--tof-rays", "--drone-tau", "--drone-accel"};
+  static const std::set<std::string> v = {
+      "--room",        "--duration", "--seed",      "--out",         "--tof-rate",
+      "--tof-latency", "--tof-rays", "--drone-tau", "--drone-accel", "--drone"};
   return v;
 }
 

@@ -5,6 +5,10 @@
 
 #include <box2d/box2d.h>
 
+#include "sim/cf_controller.hpp"
+#include "sim/flow_deck.hpp"
+#include "sim/quad_model.hpp"
+
 namespace sim {
 namespace {
 
@@ -41,6 +45,49 @@ class World::Listener : public b2ContactListener {
   World *w_;
 };
 
+// The Crazyflie model's parts: the rigid body, the firmware's controller, the Flow deck.
+struct World::Crazyflie {
+  explicit Crazyflie(uint64_t seed) : flow(FlowDeckParams(), seed) {}
+
+  // What the controller reads: attitude and gyro from the IMU (true), heading, velocity and
+  // height from the Flow deck's estimate.
+  CfState state() const {
+    const Eigen::Matrix3d r = body.q.toRotationMatrix();
+    const FlowEstimate &e = flow.estimate();
+    CfState s;
+    s.roll_deg = std::atan2(r(2, 1), r(2, 2)) / kDeg;
+    s.pitch_deg = std::asin(std::clamp(r(2, 0), -1.0, 1.0)) / kDeg;  // nose up positive
+    s.yaw_deg = e.yaw_deg;
+    s.gyro_x_dps = body.omega.x() / kDeg;
+    s.gyro_y_dps = body.omega.y() / kDeg;
+    s.gyro_z_dps = body.omega.z() / kDeg;
+    s.vx = e.vx;
+    s.vy = e.vy;
+    s.z_m = e.z;
+    s.vz_mps = e.vz;
+    return s;
+  }
+
+  QuadBody body;
+  CfController ctrl;
+  FlowDeck flow;
+  bool motors_were_on = false;
+};
+
+const char *drone_model_name(DroneModel m) {
+  return m == DroneModel::kCrazyflie ? "crazyflie" : "first-order";
+}
+
+bool drone_model_parse(const std::string &name, DroneModel *out) {
+  if (name == "crazyflie")
+    *out = DroneModel::kCrazyflie;
+  else if (name == "first-order")
+    *out = DroneModel::kFirstOrder;
+  else
+    return false;
+  return true;
+}
+
 double wrap_deg(double deg) {
   deg = std::fmod(deg, 360.0);
   if (deg > 180.0)
@@ -50,7 +97,7 @@ double wrap_deg(double deg) {
   return deg;
 }
 
-World::World(const Room &room, const DroneParams &params)
+World::World(const Room &room, const DroneParams &params, uint64_t seed)
     : room_(room), p_(params), world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))) {
   listener_ = std::make_unique<Listener>(this);
   world_->SetContactListener(listener_.get());
@@ -100,9 +147,28 @@ World::World(const Room &room, const DroneParams &params)
   truth_.x = room_.start.x;
   truth_.y = room_.start.y;
   truth_.yaw_deg = wrap_deg(room_.start_yaw_deg);
+  if (p_.model == DroneModel::kCrazyflie) {
+    cf_ = std::make_unique<Crazyflie>(seed);
+    cf_->body.reset(Eigen::Vector3d(room_.start.x, room_.start.y, 0.0), room_.start_yaw_deg * kDeg,
+                    0.0);
+    cf_->flow.reset(cf_->body);
+    crazyflie_truth();
+  }
 }
 
 World::~World() = default;
+
+const QuadBody *World::quad_body() const {
+  return cf_ ? &cf_->body : nullptr;
+}
+
+const CfController *World::cf_controller() const {
+  return cf_ ? &cf_->ctrl : nullptr;
+}
+
+const FlowDeck *World::flow_deck() const {
+  return cf_ ? &cf_->flow : nullptr;
+}
 
 void World::on_contact_begin() {
   ++contacts_;
@@ -119,9 +185,84 @@ void World::place(Vec2 pos, double yaw_deg, double z_m) {
   truth_.z = z_m;
   truth_.yaw_deg = wrap_deg(yaw_deg);
   truth_.airborne = z_m > p_.airborne_z_m;
+  if (cf_) {
+    QuadBody &b = cf_->body;
+    const double hover = z_m > 0.0 ? b.hover_thrust() : 0.0;
+    b.reset(Eigen::Vector3d(pos.x, pos.y, z_m), yaw_deg * kDeg, hover);
+    cf_->flow.reset(b);
+    cf_->ctrl.reset(cf_->state());
+    cf_->ctrl.preset_hover(b.pwm_for_thrust(hover));
+    cf_->motors_were_on = z_m > 0.0;
+    crazyflie_truth();
+  }
 }
 
 void World::step(const Command &cmd, double dt) {
+  if (cf_)
+    step_crazyflie(cmd, dt);
+  else
+    step_first_order(cmd, dt);
+}
+
+void World::step_crazyflie(const Command &cmd, double dt) {
+  Crazyflie &c = *cf_;
+  const int n = std::max(1, static_cast<int>(std::lround(dt * p_.crazyflie_hz)));
+  const double h = dt / n;
+  const double x0 = c.body.pos.x(), y0 = c.body.pos.y();
+  CfSetpoint sp;
+  sp.vx = cmd.vx;
+  sp.vy = cmd.vy;
+  sp.yaw_rate_dps = cmd.yaw_rate_dps;
+  sp.z_m = std::max(0.0, cmd.z_m);
+  for (int i = 0; i < n; ++i) {
+    std::array<double, 4> pwm{};
+    if (cmd.motors_on) {
+      const CfState s = c.state();
+      if (!c.motors_were_on)
+        c.ctrl.reset(s);  // the firmware re-initialises on a setpoint mode change
+      pwm = c.ctrl.update(sp, s);
+    }
+    c.motors_were_on = cmd.motors_on;
+    c.body.step(pwm, h);
+    if (c.body.pos.z() <= 0.0)
+      c.body.rest_on_floor();
+    c.flow.update(c.body, h);
+  }
+  // The disc moves as the rigid body did over the step; whatever a contact took off the disc's
+  // velocity is taken off the rigid body's too, and the disc's position is the body's.
+  const double vx = (c.body.pos.x() - x0) / dt, vy = (c.body.pos.y() - y0) / dt;
+  move_disc(vx, vy, dt);
+  c.body.vel.x() += truth_.vx - static_cast<double>(static_cast<float>(vx));
+  c.body.vel.y() += truth_.vy - static_cast<double>(static_cast<float>(vy));
+  c.body.pos.x() = truth_.x;
+  c.body.pos.y() = truth_.y;
+  crazyflie_truth();
+}
+
+void World::crazyflie_truth() {
+  const QuadBody &b = cf_->body;
+  const Eigen::Matrix3d r = b.q.toRotationMatrix();
+  truth_.x = b.pos.x();
+  truth_.y = b.pos.y();
+  truth_.z = b.pos.z();
+  truth_.vx = b.vel.x();
+  truth_.vy = b.vel.y();
+  truth_.yaw_deg = wrap_deg(std::atan2(r(1, 0), r(0, 0)) / kDeg);
+  truth_.yaw_rate_dps = (r * b.omega).z() / kDeg;
+  truth_.roll_deg = std::atan2(r(2, 1), r(2, 2)) / kDeg;
+  truth_.pitch_deg = std::asin(std::clamp(r(2, 0), -1.0, 1.0)) / kDeg;
+  truth_.airborne = truth_.z > p_.airborne_z_m;
+  const FlowEstimate &e = cf_->flow.estimate();
+  truth_.has_onboard = true;
+  truth_.est_x = e.x;
+  truth_.est_y = e.y;
+  truth_.est_z = e.z;
+  truth_.est_yaw_deg = e.yaw_deg;
+  truth_.est_vx = e.vx;
+  truth_.est_vy = e.vy;
+}
+
+void World::step_first_order(const Command &cmd, double dt) {
   // Height: first-order toward the target with a climb-rate limit; motors off = it drops.
   const double vz = cmd.motors_on ? std::clamp((std::max(0.0, cmd.z_m) - truth_.z) / p_.tau_z_s,
                                                -p_.vz_max_mps, p_.vz_max_mps)
@@ -156,6 +297,10 @@ void World::step(const Command &cmd, double dt) {
   vy += ay * dt;
   if (truth_.z <= 0.0)
     vx = vy = 0.0;  // sitting on the floor
+  move_disc(vx, vy, dt);
+}
+
+void World::move_disc(double vx, double vy, double dt) {
   const b2Vec2 v_new(static_cast<float>(vx), static_cast<float>(vy));
   drone_->SetLinearVelocity(v_new);
   // Far from everything (no contact can begin within this step) the motion is the same

@@ -59,6 +59,12 @@ target_compile_definitions(sim_flight PRIVATE SCOUT_ROOMS_DIR="${rooms}"
                                               SCOUT_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
 set_tests_properties(sim_flight PROPERTIES LABELS "unit;host;sim")
 
+# The Crazyflie flight model (docs/sim.md, "Crazyflie flight model").
+scout_add_unit_test(sim_flight_model SOURCES test_flight_model.cpp LIBS scout_sim PLATFORMS host
+                    TIMEOUT 600)
+target_compile_definitions(sim_flight_model PRIVATE SCOUT_ROOMS_DIR="${rooms}")
+set_tests_properties(sim_flight_model PROPERTIES LABELS "unit;host;sim")
+
 # The STM32 node's end of the GAP8 link (link_bytes_t over memq -> decoder -> target map).
 scout_add_unit_test(sim_stm32_link SOURCES test_stm32_link.cpp LIBS scout_sim PLATFORMS host
                     TIMEOUT 60)
@@ -131,6 +137,8 @@ sim_expect_fail(arg_missing_value 2 "--seed needs a value" ${sim} run --seed)
 sim_expect_fail(arg_command 2 "unknown command \"fly\".*usage:" ${sim} fly)
 sim_expect_fail(arg_none 2 "missing command.*usage:" ${sim})
 sim_expect_fail(arg_speeds 2 "--speeds: \"x\" is not a speed" ${sim} sweep --speeds 0.5,x)
+sim_expect_fail(arg_drone 2 "--drone: \"quad\" is not first-order or crazyflie"
+                ${sim} run --drone quad --room ${rooms}/paper.json)
 sim_expect_fail(arg_lcm 2 "--lcm: \"tcp\" is not memq, udpm" ${sim} run --lcm tcp)
 sim_expect_fail(node_arg 2 "unknown or incomplete argument --bogus" ${node} --bogus)
 sim_expect_fail(udpm_no_node 1 "no STM32 node acknowledged the mission within 1000 ms"

@@ -1,7 +1,8 @@
 /// @file estimator.hpp
 /// State estimate seen by the firmware: ground truth, or with the optional Flow-deck-like drift
 /// model, a random-walk velocity bias integrated into the position and a random-walk yaw error.
-/// The metrics always use ground truth.
+/// The metrics always use ground truth. With the Crazyflie model the truth carries the Flow
+/// deck's onboard estimate (flow_deck.hpp), which is passed on as is (DriftParams unused).
 #pragma once
 
 #include <cstdint>

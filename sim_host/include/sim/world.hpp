@@ -1,12 +1,18 @@
 /// @file world.hpp
-/// Box2D 2.4 physics of one flight: static walls and obstacles, the drone as a dynamic disc whose
-/// velocity and yaw rate follow the commanded setpoint through a first-order response with
-/// acceleration limits, a first-order height model for takeoff and landing, and every contact
-/// recorded. Ground truth lives here; sensors and estimator read it.
+/// Box2D 2.4 physics of one flight: static walls and obstacles, the drone as a dynamic disc, and
+/// every contact recorded. The drone's motion comes from one of two models (DroneParams::model):
+///  - first-order: velocity and yaw rate follow the commanded setpoint through a first-order
+///    response with acceleration limits, a first-order height model for takeoff and landing;
+///  - crazyflie: the rigid-body Crazyflie (quad_model.hpp) flown by the firmware's cascaded PID
+///    (cf_controller.hpp) on the Flow deck's estimate (flow_deck.hpp); its horizontal velocity
+///    drives the Box2D disc, and a contact's change of the disc's velocity goes back into the
+///    rigid body (a wall strike stops the motion into the wall).
+/// Ground truth lives here; sensors and estimator read it.
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include "sim/room.hpp"
 
@@ -16,8 +22,24 @@ class b2Fixture;
 
 namespace sim {
 
+class QuadBody;
+class CfController;
+class FlowDeck;
+
+/// Which drone model World flies.
+enum class DroneModel { kFirstOrder, kCrazyflie };
+
+/// "first-order" / "crazyflie".
+const char *drone_model_name(DroneModel m);
+/// Parses a model name; false when unknown.
+bool drone_model_parse(const std::string &name, DroneModel *out);
+
 /// Drone dynamics parameters (defaults: Crazyflie 2.1 with the Flow deck's velocity controller).
+/// The tau/accel/yaw/z fields are those of the first-order model; the Crazyflie model's own
+/// parameters are QuadParams, CfControllerParams and FlowDeckParams (their defaults).
 struct DroneParams {
+  DroneModel model = DroneModel::kFirstOrder;
+  int crazyflie_hz = 500;            ///< Crazyflie model: rigid-body and attitude-loop rate, Hz
   double radius_m = 0.05;            ///< collision disc (the 10 cm frame diameter)
   double tau_xy_s = 0.15;            ///< velocity time constant
   double accel_max_mps2 = 3.0;       ///< horizontal acceleration limit
@@ -44,11 +66,16 @@ struct Truth {
   double vx = 0, vy = 0;       ///< world frame, m/s
   double yaw_rate_dps = 0;
   bool airborne = false;
+  double roll_deg = 0, pitch_deg = 0;  ///< Crazyflie model (pitch positive nose up); else 0
+  /// Crazyflie model: the Flow deck's onboard estimate (what the firmware sees) is valid.
+  bool has_onboard = false;
+  double est_x = 0, est_y = 0, est_z = 0, est_yaw_deg = 0, est_vx = 0, est_vy = 0;
 };
 
 class World {
  public:
-  World(const Room &room, const DroneParams &params = DroneParams());
+  /// `seed` drives the Crazyflie model's sensor noise (unused by the first-order model).
+  World(const Room &room, const DroneParams &params = DroneParams(), uint64_t seed = 0);
   ~World();
   World(const World &) = delete;
   World &operator=(const World &) = delete;
@@ -67,14 +94,24 @@ class World {
   double raycast(Vec2 from, double dx, double dy, double max_m) const;
   const Room &room() const { return room_; }
   const DroneParams &params() const { return p_; }
-  /// Teleports the drone (tests): position, yaw, zero velocity, height.
+  /// Teleports the drone (tests): position, yaw, zero velocity, height. The Crazyflie model
+  /// starts there hovering (motors at hover thrust, the height integrator preset).
   void place(Vec2 pos, double yaw_deg, double z_m);
+  /// The Crazyflie model's parts (nullptr for the first-order model).
+  const QuadBody *quad_body() const;
+  const CfController *cf_controller() const;
+  const FlowDeck *flow_deck() const;
 
   // Box2D contact listener hook.
   void on_contact_begin();
 
  private:
   class Listener;
+  struct Crazyflie;
+  void step_first_order(const Command &cmd, double dt);
+  void step_crazyflie(const Command &cmd, double dt);
+  void move_disc(double vx, double vy, double dt);
+  void crazyflie_truth();
   const Room &room_;
   DroneParams p_;
   std::unique_ptr<b2World> world_;
@@ -84,6 +121,7 @@ class World {
   int collisions_ = 0;
   int contacts_ = 0;
   int64_t free_steps_ = 0;
+  std::unique_ptr<Crazyflie> cf_;
 };
 
 /// Wraps an angle to (-180, 180] degrees.
