@@ -27,11 +27,13 @@ constexpr const char *kUdpmDefault = "udpm://239.255.76.67:7667?ttl=0";
 
 constexpr const char *kUsage =
     "usage:\n"
-    "  scout-sim run   [--room FILE] [--policy random|wall|spiral|rotate] [--speed M/S]\n"
+    "  scout-sim run   [--room FILE] [--policy random|wall|spiral|rotate|frontier]\n"
+    "                  [--speed M/S]\n"
     "                  [--duration S] [--seed N] [--out DIR] [--lcm memq|udpm|URL] [--log FILE]\n"
     "                  [--node inproc|process] [--pace X] [--connect-timeout-ms MS]\n"
     "                  [--setpoint-timeout-ms MS] [--no-pictures] [--quiet] [MODEL OPTIONS]\n"
-    "  scout-sim sweep [--room FILE] [--policies all|P,P,...] [--speeds V,V,...] [--runs N]\n"
+    "  scout-sim sweep [--room FILE] [--policies all|all5|P,P,...] [--speeds V,V,...]\n"
+    "                  [--runs N]\n"
     "                  [--jobs N] [--seed N] [--duration S] [--out DIR] [--no-progress]\n"
     "                  [MODEL OPTIONS]\n"
     "  scout-sim check-room FILE...\n"
@@ -39,7 +41,8 @@ constexpr const char *kUsage =
     "model options: [--tof-rate HZ] [--tof-latency MS] [--tof-rays N] [--drift]\n"
     "               [--drone-tau S] [--drone-accel M/S2] [--drone first-order|crazyflie]\n"
     "defaults: --room rooms/paper.json --policy random --speed 0.5 --duration 180 --seed 1\n"
-    "          --out sim-out (run) / sweep-out (sweep) --lcm memq --policies all\n"
+    "          --out sim-out (run) / sweep-out (sweep) --lcm memq --policies all (the paper's\n"
+    "          four; all5 adds frontier)\n"
     "          --speeds 0.1,0.5,1.0 --runs 5 --jobs 2 --tof-rate 20 --tof-latency 20\n"
     "          --tof-rays 3 --drone-tau 0.15 --drone-accel 3 (no drift)\n"
     "exit status: 0 ok, 2 bad arguments, 3 bad room file, 1 other failure\n";
@@ -162,7 +165,7 @@ void common_flight(const Args &a, sim::FlightConfig &fc) {
 
 void check_policy(const std::string &p) {
   if (sim::flight_policy_id(p) < 0)
-    throw UsageError("unknown policy \"" + p + "\" (random, wall, spiral or rotate)");
+    throw UsageError("unknown policy \"" + p + "\" (random, wall, spiral, rotate or frontier)");
 }
 
 // --lcm memq | udpm | URL -> the provider URL.
@@ -254,7 +257,9 @@ int cmd_sweep(const Args &a) {
     throw UsageError("unexpected argument " + a.positional()[0]);
   sim::SweepConfig sc;
   const std::string pol = a.str("--policies", "all");
-  if (pol != "all") {
+  if (pol == "all5") {
+    sc.policies.push_back("frontier");
+  } else if (pol != "all") {
     sc.policies = split(pol);
     if (sc.policies.empty())
       throw UsageError("--policies: empty list");

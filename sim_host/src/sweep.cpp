@@ -274,7 +274,7 @@ void md_coverage(std::ostream &md, const Room &room, const SweepConfig &cfg,
       if (paper >= 0)
         std::snprintf(cell, sizeof cell, " %.0f%% |", 100 * paper);
       else
-        std::snprintf(cell, sizeof cell, paper_room ? " (Fig. 4) |" : " - |");
+        std::snprintf(cell, sizeof cell, paper_room && p != "frontier" ? " (Fig. 4) |" : " - |");
       md << cell;
     }
     md << "\n";

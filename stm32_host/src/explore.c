@@ -110,6 +110,8 @@ const char *explore_policy_name(explore_policy_id_t policy) {
       return "spiral";
     case EXPLORE_POLICY_ROTATE:
       return "rotate";
+    case EXPLORE_POLICY_FRONTIER:
+      return "frontier";
     default:
       return "unknown";
   }
@@ -140,6 +142,9 @@ static void reset_policy(explore_t *ex, const explore_sense_t *s) {
     case EXPLORE_POLICY_SPIRAL:
       explore_spiral_reset(&ex->policy.spiral);
       break;
+    case EXPLORE_POLICY_FRONTIER:
+      explore_frontier_reset(&ex->policy.frontier, &ex->cfg, s);
+      break;
     default:
       explore_rotate_reset(&ex->policy.rotate, s);
       break;
@@ -159,6 +164,9 @@ static void step_policy(explore_t *ex, const explore_sense_t *s, explore_cmd_t *
     }
     case EXPLORE_POLICY_SPIRAL:
       explore_spiral_step(&ex->policy.spiral, &ex->cfg, s, cmd);
+      break;
+    case EXPLORE_POLICY_FRONTIER:
+      explore_frontier_step(&ex->policy.frontier, &ex->cfg, s, cmd);
       break;
     default:
       explore_rotate_step(&ex->policy.rotate, &ex->cfg, s, cmd);
@@ -189,6 +197,12 @@ static void policy_report(const explore_t *ex, uint8_t *state, uint32_t *turns) 
       *state = (uint8_t)((ex->policy.spiral.lap << 4) | (uint8_t)ex->policy.spiral.wall.state);
       *turns = ex->policy.spiral.wall.turns;
       break;
+    case EXPLORE_POLICY_FRONTIER: {
+      const explore_frontier_t *f = &ex->policy.frontier;
+      *state = (uint8_t)f->state;
+      *turns = f->turns + (f->state == EXPLORE_FRONTIER_WALL ? f->wall.turns : 0u);
+      break;
+    }
     default:
       *state = (uint8_t)ex->policy.rotate.state;
       *turns = ex->policy.rotate.scans;

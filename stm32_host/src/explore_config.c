@@ -80,6 +80,11 @@ void explore_config_default(explore_config_t *c) {
   c->rotate_hold_ms = 500u;
   c->rotate_leg_m = 2.0f;
   c->rotate_ignore_back = true;
+
+  c->frontier_cell_m = 0.5f;
+  c->frontier_clearance_m = 0.4f;
+  c->frontier_stop_m = 0.3f;
+  c->frontier_brake_gain = 2.0f;
 }
 
 scout_status_t explore_config_check(const explore_config_t *c, const char **field) {
@@ -149,6 +154,10 @@ scout_status_t explore_config_check(const explore_config_t *c, const char **fiel
     CHECK(c->spiral_turns_per_lap >= 1u, "spiral_turns_per_lap");
     CHECK(c->rotate_hold_ms >= 1u && c->rotate_hold_ms <= 60000u, "rotate_hold_ms");
     CHECK_RANGE(rotate_leg_m, 0.05f, 100.0f);
+    CHECK_RANGE(frontier_cell_m, 0.2f, 1.0f);
+    CHECK_RANGE(frontier_clearance_m, 0.0f, 1.0f);
+    CHECK_RANGE(frontier_stop_m, 0.0f, 2.0f);
+    CHECK_RANGE(frontier_brake_gain, 0.0f, 100.0f);
   }
 #undef CHECK_RANGE
 #undef CHECK

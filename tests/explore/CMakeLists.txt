@@ -4,7 +4,7 @@ if(NOT TARGET explore)
   return()
 endif()
 scout_add_unit_test(explore_unit
-  SOURCES test_main.c test_policies.c test_supervisor.c fixture.c
+  SOURCES test_main.c test_policies.c test_supervisor.c test_frontier.c fixture.c
   LIBS explore
   PLATFORMS host stm32
   TIMEOUT 120)

@@ -42,6 +42,7 @@ def main():
         "spiral_nan": flight(2, 200, "nan"),
         "rotate_stale": flight(3, 200, "stale"),
         "random_back": flight(0, 200, "back"),
+        "frontier_nan": flight(4, 200, "nan"),
     }
     for name, data in seeds.items():
         with open(os.path.join(d, name), "wb") as f:

@@ -35,6 +35,11 @@ static const ut_case_t k_cases[] = {
     UT_CASE(test_full_missions),
     UT_CASE(test_set_config),
     UT_CASE(test_realistic_missions),
+    UT_CASE(test_frontier_grid),
+    UT_CASE(test_frontier_search),
+    UT_CASE(test_frontier_states),
+    UT_CASE(test_frontier_blocked),
+    UT_CASE(test_frontier_mission),
 };
 
 int main(void) {

@@ -35,5 +35,10 @@ void test_clock_wrap(void);
 void test_full_missions(void);
 void test_set_config(void);
 void test_realistic_missions(void);
+void test_frontier_grid(void);
+void test_frontier_search(void);
+void test_frontier_states(void);
+void test_frontier_blocked(void);
+void test_frontier_mission(void);
 
 #endif

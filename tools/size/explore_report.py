@@ -27,6 +27,8 @@ ROOT = "explore_step"
 # The target map: its objects have their own text budget, its entry points the same stack limit.
 TARGET_OBJECTS = ("target_map.c", "target_link.c")
 TARGET_ROOTS = ("target_link_feed", "target_link_packet", "target_map_push_pose")
+# The frontier policy (not in the paper; its grid search) has its own text budget too.
+FRONTIER_OBJECTS = ("explore_frontier.c",)
 
 NODE_RE = re.compile(r'node: \{ title: "([^"]+)" label: "([^"]*)"')
 EDGE_RE = re.compile(r'edge: \{ sourcename: "([^"]+)" targetname: "([^"]+)"')
@@ -110,6 +112,7 @@ def parse_args():
     ap.add_argument("build_dir")
     ap.add_argument("--text-limit", type=int, default=12 * 1024)
     ap.add_argument("--target-text-limit", type=int, default=6 * 1024)
+    ap.add_argument("--frontier-text-limit", type=int, default=5 * 1024)
     ap.add_argument("--ram-limit", type=int, default=1024)
     ap.add_argument("--stack-limit", type=int, default=512)
     ap.add_argument("--size-tool", default="arm-none-eabi-size")
@@ -121,19 +124,22 @@ def report_sizes(a, lib):
     rows = lib_sizes(a.size_tool, lib)
     print("libexplore.a (stm32, MinSizeRel), bytes:")
     print("  %7s %6s %6s  %s" % ("text", "data", "bss", "object"))
-    text = data = bss = target = 0
+    text = data = bss = target = frontier = 0
     for t, d, b, name in rows:
         if name.startswith("(TOTALS)"):
             continue
         text, data, bss = text + t, data + d, bss + b
         target += t if name.startswith(TARGET_OBJECTS) else 0
+        frontier += t if name.startswith(FRONTIER_OBJECTS) else 0
         print("  %7d %6d %6d  %s" % (t, d, b, name.split(" ")[0]))
     print("  %7d %6d %6d  total" % (text, data, bss))
-    text -= target
+    text -= target + frontier
     print("  .text      %6d / %d %s (policies, supervisor)" % (text, a.text_limit, "ok" if text <= a.text_limit else "OVER"))
     print("  .text      %6d / %d %s (target map)" % (target, a.target_text_limit, "ok" if target <= a.target_text_limit else "OVER"))
+    print("  .text      %6d / %d %s (frontier policy)" % (frontier, a.frontier_text_limit, "ok" if frontier <= a.frontier_text_limit else "OVER"))
     print("  .data+.bss %6d / %d %s" % (data + bss, a.ram_limit, "ok" if data + bss <= a.ram_limit else "OVER"))
-    return text <= a.text_limit and target <= a.target_text_limit and data + bss <= a.ram_limit
+    return (text <= a.text_limit and target <= a.target_text_limit and
+            frontier <= a.frontier_text_limit and data + bss <= a.ram_limit)
 
 
 def report_common(a):

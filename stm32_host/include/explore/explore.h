@@ -1,7 +1,8 @@
 /// @file explore.h
 /// Public interface of the STM32 exploration library (libexplore.a): the four bio-inspired
-/// policies and the mission supervisor, as one pure step function called at a fixed rate.
-/// No I/O, no globals, no heap: all state lives in the caller-owned explore_t.
+/// policies of the paper, the frontier policy, and the mission supervisor, as one pure step
+/// function called at a fixed rate. No I/O, no globals, no heap: all state lives in the
+/// caller-owned explore_t.
 ///
 /// Frames and units: body frame x forward, y left; yaw in degrees, counter-clockwise positive;
 /// distances in metres unless the name says _mm; times in milliseconds.
@@ -24,6 +25,7 @@
 #include "explore/explore_wall.h"
 #include "explore/explore_spiral.h"
 #include "explore/explore_rotate.h"
+#include "explore/explore_frontier.h"
 #include "explore/explore_supervisor.h"
 
 #ifdef __cplusplus
@@ -67,6 +69,7 @@ typedef struct explore {
     explore_wall_t wall;
     explore_spiral_t spiral;
     explore_rotate_t rotate;
+    explore_frontier_t frontier;
   } policy;
   bool policy_ready;  ///< the policy state was reset for this flight
   explore_counters_t counters;
@@ -99,7 +102,8 @@ void explore_stop(explore_t *ex);
 /// input the output is the safe one of the current mode (hover, land or motors off).
 explore_output_t explore_step(explore_t *ex, const explore_input_t *in);
 
-/// Stable name of a policy ("random", "wall", "spiral", "rotate"); "unknown" otherwise.
+/// Stable name of a policy ("random", "wall", "spiral", "rotate", "frontier"); "unknown"
+/// otherwise.
 const char *explore_policy_name(explore_policy_id_t policy);
 
 #ifdef __cplusplus

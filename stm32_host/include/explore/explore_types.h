@@ -80,7 +80,8 @@ typedef enum explore_policy_id {
   EXPLORE_POLICY_WALL = 1,
   EXPLORE_POLICY_SPIRAL = 2,
   EXPLORE_POLICY_ROTATE = 3,
-  EXPLORE_POLICY_COUNT = 4,
+  EXPLORE_POLICY_FRONTIER = 4,  ///< coverage walk over an onboard grid (not in the paper)
+  EXPLORE_POLICY_COUNT = 5,
 } explore_policy_id_t;
 
 /// Which wall the wall-following and spiral policies keep beside them.
@@ -189,6 +190,12 @@ typedef struct explore_config {
   uint32_t rotate_hold_ms;  ///< hold per heading while averaging the front; 500 [R]
   float rotate_leg_m;       ///< longest straight leg; 2.0 [P]
   bool rotate_ignore_back;  ///< after a leg, skip the heading it came from; true [R]
+
+  /* --- frontier (explore_frontier.h) --- */
+  float frontier_cell_m;       ///< grid cell side, 0.2..1.0 m (40 x 40 cells); 0.5 [S]
+  float frontier_clearance_m;  ///< aim this far from a wall on a cell edge, 0..1 m; 0.4 [S]
+  float frontier_stop_m;       ///< speed toward a sensor is 0 at this range, 0..2 m; 0.3 [S]
+  float frontier_brake_gain;   ///< speed toward a sensor <= gain * (range - stop), 1/s; 2 [S]
 } explore_config_t;
 
 /// What the policies see in one step (built by explore_step from the inputs).

@@ -30,6 +30,7 @@
 #define FROZEN_MS 3000u
 
 /* --- parameters (scout.*), applied at the next start --- */
+// 0 random, 1 wall, 2 spiral, 3 rotate, 4 frontier (explore_policy_id_t); checked at start.
 static uint8_t p_policy = EXPLORE_POLICY_RANDOM;
 static float p_speed = 0.5f;
 static float p_front = 1.0f;
