@@ -63,6 +63,27 @@ std::vector<uint8_t> oracle_link_bytes(const std::vector<Detection> &det, uint32
   return out;
 }
 
+// The GAP8's heartbeat as the oracle's stand-in sends it: it is what the STM32 maps the GAP8
+// clock with (target_map.h), so the oracle must send it as the real application does.
+std::vector<uint8_t> oracle_status_bytes(uint32_t uptime_ms, uint32_t frames, int model_id,
+                                         double fps) {
+  link_status_t st{};
+  st.model_id = static_cast<uint8_t>(model_id);
+  st.state = LINK_DETECTOR_RUNNING;
+  st.score_threshold = 77;
+  st.frames = frames;
+  st.fps_x100 = static_cast<uint16_t>(std::lround(fps * 100.0));
+  st.uptime_ms = uptime_ms;
+  link_packet_t pkt;
+  std::vector<uint8_t> out(LINK_FRAME_MAX);
+  size_t n = 0;
+  if (link_status_encode(&st, &pkt) != SCOUT_OK ||
+      link_frame_encode(&pkt, out.data(), out.size(), &n) != SCOUT_OK)
+    throw std::logic_error("oracle status does not encode");
+  out.resize(n);
+  return out;
+}
+
 class DetectorNode : public FlightNode {
  public:
   explicit DetectorNode(FlightContext &ctx)
@@ -179,9 +200,17 @@ class DetectorNode : public FlightNode {
     const std::vector<Detection> det = oracle_->detect(p.truth, blur, p.index);
     scout_lcm::link_bytes_t m;
     m.data = oracle_link_bytes(det, static_cast<uint32_t>(p.index), capture_ms);
+    ++oracle_frames_;
+    if (capture_ms >= next_status_ms_) {  // a heartbeat after the detections, one a second
+      const double sent_s = p.t_s + timing_->latency_s(0);  // inference done, GAP8 clock
+      const std::vector<uint8_t> st =
+          oracle_status_bytes(static_cast<uint32_t>(std::lround(sent_s * 1000.0)), oracle_frames_,
+                              cfg_.model_id, 1.0 / timing_->period_s());
+      m.data.insert(m.data.end(), st.begin(), st.end());
+      next_status_ms_ = capture_ms + 1000;
+    }
     m.size = static_cast<int32_t>(m.data.size());
-    const int bytes = m.size;
-    m.time_ms = static_cast<int32_t>(std::lround((p.t_s + timing_->latency_s(bytes)) * 1000.0));
+    m.time_ms = static_cast<int32_t>(std::lround((p.t_s + timing_->latency_s(m.size)) * 1000.0));
     ctx.bus.publish(kChanLink, m, int64_t(m.time_ms) * 1000);
   }
 
@@ -246,6 +275,7 @@ class DetectorNode : public FlightNode {
   lcm_subscription_t *sub_ = nullptr;
   std::map<uint32_t, Pending> pending_;
   uint64_t next_frame_ = 0;
+  uint32_t oracle_frames_ = 0, next_status_ms_ = 0;
   double render_ms_ = 0, detect_ms_ = 0;
 };
 

@@ -17,6 +17,8 @@ char *put(char *p, long v) {
   return std::to_chars(p, p + 24, v).ptr;
 }
 
+constexpr int kConfirmSightings = 3;
+
 // The closed loop's figures (FlightResult::detection); a never-found object is null.
 void summary_detection(nlohmann::ordered_json &j, const FlightConfig &cfg,
                        const DetectionResult &d) {
@@ -45,6 +47,18 @@ void summary_detection(nlohmann::ordered_json &j, const FlightConfig &cfg,
     targets.push_back(o);
   }
   j["targets"] = targets;
+  // A target seen at least kConfirmSightings times (single sightings are mostly false
+  // positives); the mean error of those is the map's figure of merit.
+  int confirmed = 0;
+  double err = 0;
+  for (const TargetReport &t : d.targets)
+    if (t.sightings >= kConfirmSightings && t.error_m >= 0) {
+      ++confirmed;
+      err += t.error_m;
+    }
+  j["targets_confirmed"] = confirmed;
+  j["target_mean_error_m"] =
+      confirmed ? nlohmann::ordered_json(err / confirmed) : nlohmann::ordered_json();
   j["render_ms"] = d.render_ms;
   j["detect_ms"] = d.detect_ms;
 }
