@@ -140,6 +140,28 @@ sim_expect_fail(arg_speeds 2 "--speeds: \"x\" is not a speed" ${sim} sweep --spe
 sim_expect_fail(arg_drone 2 "--drone: \"quad\" is not first-order or crazyflie"
                 ${sim} run --drone quad --room ${rooms}/paper.json)
 sim_expect_fail(arg_lcm 2 "--lcm: \"tcp\" is not memq, udpm" ${sim} run --lcm tcp)
+# The camera commands (docs/sim.md, "Camera"): outputs, determinism, bad input.
+file(MAKE_DIRECTORY ${out}/frame)
+add_test(NAME sim_frame_cli
+         COMMAND ${CMAKE_COMMAND} -DSIM=${sim} -DROOM=${rooms}/paper.json -DOUT=${out}/frame
+                 -P ${here}/check_frame.cmake)
+set_tests_properties(sim_frame_cli PROPERTIES TIMEOUT 120 LABELS "sim")
+sim_expect_fail(frame_pose_outside 2 "--pose: the drone lies outside the walls or inside an obstacle"
+                ${sim} frame --room ${rooms}/paper.json --pose 9,1,0 --out ${out}/frame/x.png)
+sim_expect_fail(frame_pose_obstacle 2 "--pose: the drone lies outside the walls or inside an obstacle"
+                ${sim} frame --room ${rooms}/obstacles.json --pose 2.0,3.75,0 --out ${out}/frame/x.png)
+sim_expect_fail(frame_pose_text 2 "--pose: \"1,2\" must be 3 comma-separated numbers.*usage:"
+                ${sim} frame --room ${rooms}/paper.json --pose 1,2 --out ${out}/frame/x.png)
+sim_expect_fail(frame_pose_missing 2 "frame needs --pose" ${sim} frame --out ${out}/frame/x.png)
+sim_expect_fail(frame_out_ext 2 "--out: .*x.jpg\" must name a .png or .pgm file"
+                ${sim} frame --room ${rooms}/paper.json --pose 1,1,0 --out ${out}/frame/x.jpg)
+sim_expect_fail(frame_out_dir 1 "cannot write .*no-such-dir/x.json"
+                ${sim} frame --room ${rooms}/paper.json --pose 1,1,0 --out ${out}/no-such-dir/x.png)
+sim_expect_fail(frame_room 3 "bad room file: .*bad_radius.json"
+                ${sim} frame --room ${here}/rooms/bad_radius.json --pose 1,1,0 --out ${out}/frame/x.png)
+sim_expect_fail(dataset_split 2 "--split: \"dev\" is not train or test"
+                ${sim} dataset --rooms ${rooms}/paper.json --n 2 --split dev --out ${out}/frame/ds2)
+sim_expect_fail(dataset_rooms 2 "dataset needs --rooms" ${sim} dataset --n 2 --out ${out}/frame/ds2)
 sim_expect_fail(node_arg 2 "unknown or incomplete argument --bogus" ${node} --bogus)
 sim_expect_fail(udpm_no_node 1 "no STM32 node acknowledged the mission within 1000 ms"
                 ${sim} run --room ${rooms}/paper.json --lcm "udpm://239.255.76.67:7699?ttl=0"
