@@ -27,9 +27,10 @@ FlowDeck::FlowDeck(const FlowDeckParams &p, uint64_t seed)
       tof_coeff_(std::log(p.tof_std_b_m / p.tof_std_a_m) / (p.tof_point_b_m - p.tof_point_a_m)) {}
 
 void FlowDeck::reset(const QuadBody &body) {
-  const Eigen::Matrix3d r = body.q.toRotationMatrix();
+  const Eigen::Matrix3d &r = body.rot;
   const double yaw = std::atan2(r(1, 0), r(0, 0));
   yaw_err_deg_ = 0.0;
+  dv_x_ = dv_y_ = 0.0;
   p_var_ = p_.init_vel_std * p_.init_vel_std;
   est_ = FlowEstimate();
   est_.x = body.pos.x();
@@ -82,30 +83,41 @@ void FlowDeck::flow_sample(const QuadBody &body, const Eigen::Matrix3d &r) {
   p_var_ *= 1.0 - k;
 }
 
-void FlowDeck::update(const QuadBody &body, double dt) {
-  const Eigen::Matrix3d r = body.q.toRotationMatrix();
+// The Kalman filter predicts at 100 Hz (PREDICT_RATE) from the IMU samples accumulated since
+// the last prediction; attitude, velocity and position change only then, and on measurements.
+void FlowDeck::predict(const QuadBody &body, double dt) {
+  const Eigen::Matrix3d &r = body.rot;
   const double yaw_true_deg = std::atan2(r(1, 0), r(0, 0)) / kDeg;
-  const double psi = (yaw_true_deg + yaw_err_deg_) * kDeg;
+  est_.yaw_deg = wrap180(yaw_true_deg + yaw_err_deg_);
+  est_.roll_deg = std::atan2(r(2, 1), r(2, 2)) / kDeg;
+  est_.pitch_deg = std::asin(std::clamp(r(2, 0), -1.0, 1.0)) / kDeg;  // nose up positive
+  const double psi = est_.yaw_deg * kDeg;
   const double c = std::cos(psi), s = std::sin(psi);
-  // Prediction with the accelerometer (the true acceleration, turned by the estimated heading).
-  est_.body_vx += (c * body.accel.x() + s * body.accel.y()) * dt;
-  est_.body_vy += (-s * body.accel.x() + c * body.accel.y()) * dt;
-  est_.vz = body.vel.z();
-  est_.z = std::max(0.0, est_.z + est_.vz * dt);
-  t_s_ += dt;
-  if (t_s_ >= next_tof_s_ - 1e-9) {
-    tof_sample(body, r);
-    next_tof_s_ += 1.0 / p_.tof_hz;
-  }
-  if (t_s_ >= next_flow_s_ - 1e-9) {
-    flow_sample(body, r);
-    next_flow_s_ += 1.0 / p_.flow_hz;
-  }
+  est_.body_vx += c * dv_x_ + s * dv_y_;
+  est_.body_vy += -s * dv_x_ + c * dv_y_;
+  dv_x_ = dv_y_ = 0.0;
   est_.vx = c * est_.body_vx - s * est_.body_vy;
   est_.vy = s * est_.body_vx + c * est_.body_vy;
   est_.x += est_.vx * dt;
   est_.y += est_.vy * dt;
-  est_.yaw_deg = wrap180(yaw_true_deg + yaw_err_deg_);
+}
+
+void FlowDeck::update(const QuadBody &body, double dt) {
+  // The accelerometer's velocity change since the last prediction (true acceleration).
+  dv_x_ += body.accel.x() * dt;
+  dv_y_ += body.accel.y() * dt;
+  est_.vz = body.vel.z();
+  est_.z = std::max(0.0, est_.z + est_.vz * dt);
+  t_s_ += dt;
+  if (t_s_ >= next_tof_s_ - 1e-9) {
+    tof_sample(body, body.rot);
+    next_tof_s_ += 1.0 / p_.tof_hz;
+  }
+  if (t_s_ >= next_flow_s_ - 1e-9) {
+    flow_sample(body, body.rot);
+    predict(body, 1.0 / p_.flow_hz);
+    next_flow_s_ += 1.0 / p_.flow_hz;
+  }
 }
 
 }  // namespace sim

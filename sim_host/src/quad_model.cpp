@@ -33,13 +33,14 @@ void QuadBody::reset(const Eigen::Vector3d &position, double yaw_rad, double thr
   omega.setZero();
   accel.setZero();
   q = Eigen::Quaterniond(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()));
+  rot = q.toRotationMatrix();
   thrust.fill(thrust_n);
 }
 
 void QuadBody::rest_on_floor() {
-  const Eigen::Matrix3d r = q.toRotationMatrix();
-  const double yaw = std::atan2(r(1, 0), r(0, 0));
+  const double yaw = std::atan2(rot(1, 0), rot(0, 0));
   q = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+  rot = q.toRotationMatrix();
   pos.z() = 0.0;
   vel.setZero();
   omega.setZero();
@@ -63,7 +64,7 @@ void QuadBody::step(const std::array<double, 4> &pwm, double dt) {
   const Eigen::Vector3d torque(a * (-f1 - f2 + f3 + f4), a * (-f1 + f2 + f3 - f4),
                                p_.thrust_to_torque_m * (-f1 + f2 - f3 + f4));
 
-  const Eigen::Matrix3d r = q.toRotationMatrix();
+  const Eigen::Matrix3d &r = rot;
   const Eigen::Vector3d drag(drag_xy_ * vel.x(), drag_xy_ * vel.y(), drag_z_ * vel.z());
   accel = (r.col(2) * (f1 + f2 + f3 + f4) - drag) / p_.mass_kg;
   accel.z() -= p_.gravity_mps2;
@@ -75,6 +76,7 @@ void QuadBody::step(const std::array<double, 4> &pwm, double dt) {
   const Eigen::Vector3d half = omega * (0.5 * dt);
   q = q * Eigen::Quaterniond(1.0, half.x(), half.y(), half.z());
   q.normalize();
+  rot = q.toRotationMatrix();
 }
 
 }  // namespace sim

@@ -49,14 +49,13 @@ class World::Listener : public b2ContactListener {
 struct World::Crazyflie {
   explicit Crazyflie(uint64_t seed) : flow(FlowDeckParams(), seed) {}
 
-  // What the controller reads: attitude and gyro from the IMU (true), heading, velocity and
-  // height from the Flow deck's estimate.
+  // What the controller reads: the gyro (true) every tick, attitude, velocity and height from
+  // the estimate (attitude true up to the heading error, at the estimator's 100 Hz).
   CfState state() const {
-    const Eigen::Matrix3d r = body.q.toRotationMatrix();
     const FlowEstimate &e = flow.estimate();
     CfState s;
-    s.roll_deg = std::atan2(r(2, 1), r(2, 2)) / kDeg;
-    s.pitch_deg = std::asin(std::clamp(r(2, 0), -1.0, 1.0)) / kDeg;  // nose up positive
+    s.roll_deg = e.roll_deg;
+    s.pitch_deg = e.pitch_deg;
     s.yaw_deg = e.yaw_deg;
     s.gyro_x_dps = body.omega.x() / kDeg;
     s.gyro_y_dps = body.omega.y() / kDeg;
@@ -241,7 +240,7 @@ void World::step_crazyflie(const Command &cmd, double dt) {
 
 void World::crazyflie_truth() {
   const QuadBody &b = cf_->body;
-  const Eigen::Matrix3d r = b.q.toRotationMatrix();
+  const Eigen::Matrix3d &r = b.rot;
   truth_.x = b.pos.x();
   truth_.y = b.pos.y();
   truth_.z = b.pos.z();

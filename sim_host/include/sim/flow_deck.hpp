@@ -36,9 +36,10 @@ struct FlowDeckParams {
 struct FlowEstimate {
   double x = 0, y = 0, z = 0;  ///< m
   double yaw_deg = 0;
-  double vx = 0, vy = 0;            ///< world, m/s
-  double vz = 0;                    ///< m/s
-  double body_vx = 0, body_vy = 0;  ///< in the estimated yaw frame, m/s
+  double roll_deg = 0, pitch_deg = 0;  ///< attitude (pitch positive nose up)
+  double vx = 0, vy = 0;               ///< world, m/s
+  double vz = 0;                       ///< m/s
+  double body_vx = 0, body_vy = 0;     ///< in the estimated yaw frame, m/s
 };
 
 class FlowDeck {
@@ -46,7 +47,8 @@ class FlowDeck {
   FlowDeck(const FlowDeckParams &p, uint64_t seed);
   /// Starts the estimate at the body's true state (the Kalman filter's reset at take-off).
   void reset(const QuadBody &body);
-  /// Advances by dt with the body's state after its step.
+  /// Advances by dt with the body's state after its step. The estimate changes at the flow
+  /// rate (the Kalman filter's 100 Hz prediction) and with each height reading.
   void update(const QuadBody &body, double dt);
   const FlowEstimate &estimate() const { return est_; }
   const FlowDeckParams &params() const { return p_; }
@@ -56,7 +58,7 @@ class FlowDeck {
  private:
   void tof_sample(const QuadBody &body, const Eigen::Matrix3d &r);
   void flow_sample(const QuadBody &body, const Eigen::Matrix3d &r);
-  void publish(double yaw_true_deg);
+  void predict(const QuadBody &body, double dt);
 
   FlowDeckParams p_;
   Rng rng_;
@@ -64,6 +66,7 @@ class FlowDeck {
   double tof_coeff_ = 0;
   double p_var_ = 0;  ///< velocity variance per axis, (m/s)^2
   double yaw_err_deg_ = 0;
+  double dv_x_ = 0, dv_y_ = 0;  ///< world velocity change since the last prediction
   int64_t samples_ = 0;
   FlowEstimate est_;
 };

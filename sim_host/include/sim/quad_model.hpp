@@ -56,12 +56,13 @@ class QuadBody {
   /// Total hover thrust per motor, N.
   double hover_thrust() const { return p_.mass_kg * p_.gravity_mps2 / 4.0; }
 
-  Eigen::Vector3d pos{0, 0, 0};      ///< world, m
-  Eigen::Vector3d vel{0, 0, 0};      ///< world, m/s
-  Eigen::Quaterniond q{1, 0, 0, 0};  ///< body -> world
-  Eigen::Vector3d omega{0, 0, 0};    ///< body rates, rad/s
-  std::array<double, 4> thrust{};    ///< per motor, N
-  Eigen::Vector3d accel{0, 0, 0};    ///< last world acceleration (what an accelerometer adds g to)
+  Eigen::Vector3d pos{0, 0, 0};                       ///< world, m
+  Eigen::Vector3d vel{0, 0, 0};                       ///< world, m/s
+  Eigen::Quaterniond q{1, 0, 0, 0};                   ///< body -> world
+  Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();  ///< q as a matrix (kept in step with q)
+  Eigen::Vector3d omega{0, 0, 0};                     ///< body rates, rad/s
+  std::array<double, 4> thrust{};                     ///< per motor, N
+  Eigen::Vector3d accel{0, 0, 0};  ///< last world acceleration (what an accelerometer adds g to)
 
   const QuadParams &params() const { return p_; }
 
