@@ -92,7 +92,8 @@ Surface random_surface(Rng &r, double lo, double hi, bool floor) {
   static const Surface::Texture kWall[] = {Surface::Texture::kNoise, Surface::Texture::kPlain,
                                            Surface::Texture::kNoise, Surface::Texture::kTiles};
   Surface s;
-  s.texture = (floor ? kFloor : kWall)[r.next_u64() % 4];
+  const size_t k = static_cast<size_t>(r.next_u64() % 4);
+  s.texture = floor ? kFloor[k] : kWall[k];
   s.brightness = uni(r, lo, hi);
   s.contrast = uni(r, 0.0, floor ? 0.5 : 0.2);
   s.scale_m = uni(r, 0.08, floor ? 0.6 : 1.0);
