@@ -125,7 +125,6 @@ class DetectorNode : public FlightNode {
     r.first_detection_s = scorer_.first_detection_s();
     r.false_positives = scorer_.false_positives();
     r.render_ms = render_ms_;
-    r.detect_ms = detect_ms_;
     if (ctx.stm32)
       report_stm32(ctx, r);
     media_.finish();
@@ -173,12 +172,10 @@ class DetectorNode : public FlightNode {
                                          renderer_.camera().fx(), b.distance_m));
     if (media_.wants_images())
       p.image = frame.image.clone();
-    const auto t1 = Clock::now();
     if (gap8_)
       send_frame(ctx, frame, capture_ms);
     else
       send_oracle(ctx, p, capture_ms);
-    detect_ms_ += ms_since(t1);
     pending_[capture_ms] = std::move(p);
   }
 
@@ -276,7 +273,7 @@ class DetectorNode : public FlightNode {
   std::map<uint32_t, Pending> pending_;
   uint64_t next_frame_ = 0;
   uint32_t oracle_frames_ = 0, next_status_ms_ = 0;
-  double render_ms_ = 0, detect_ms_ = 0;
+  double render_ms_ = 0;
 };
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "sim/bus.hpp"
+#include "sim/cmd_camera.hpp"
 #include "sim/flight.hpp"
 #include "sim/render.hpp"
 #include "sim/report.hpp"
@@ -38,8 +39,11 @@ constexpr const char *kUsage =
     "                  [MODEL OPTIONS]\n"
     "  scout-sim check-room FILE...\n"
     "  scout-sim help\n"
+    "                  [--frames DIR] [--video FILE.mp4]\n"
     "model options: [--tof-rate HZ] [--tof-latency MS] [--tof-rays N] [--drift]\n"
     "               [--drone-tau S] [--drone-accel M/S2] [--drone first-order|crazyflie]\n"
+    "detector:      [--detector none|oracle|cnn] [--model FILE.bin] [--model-id 0|1|2]\n"
+    "               [--oracle PARAMS.json] [--threshold S]\n"
     "defaults: --room rooms/paper.json --policy random --speed 0.5 --duration 180 --seed 1\n"
     "          --out sim-out (run) / sweep-out (sweep) --lcm memq --policies all (the paper's\n"
     "          four; all5 adds frontier)\n"
@@ -150,6 +154,29 @@ void make_dir(const std::string &dir) {
   }
 }
 
+// --detector none|oracle|cnn, --model, --model-id, --oracle, --threshold (run and sweep).
+void detector_options(const Args &a, sim::FlightConfig &fc) {
+  sim::DetectorConfig &d = fc.detector;
+  d.kind = a.str("--detector", "none");
+  if (d.kind != "none" && d.kind != "oracle" && d.kind != "cnn")
+    throw UsageError("--detector: \"" + d.kind + "\" is not none, oracle or cnn");
+  d.model_path = a.str("--model", "");
+  if (!d.model_path.empty() && d.kind != "cnn")
+    throw UsageError("--model needs --detector cnn");
+  if (d.kind == "cnn" && d.model_path.empty())
+    throw UsageError(
+        "--detector cnn needs --model FILE.bin (no trained model ships yet; "
+        "tools/nn/import_tflite.py converts a .tflite)");
+  d.model_id = static_cast<int>(a.integer("--model-id", 0, 0, 2));
+  d.score_threshold = static_cast<float>(a.num("--threshold", 0.3, 0.0, 1.0));
+  const std::string oracle = a.str("--oracle", "");
+  if (!oracle.empty()) {
+    if (d.kind != "oracle")
+      throw UsageError("--oracle needs --detector oracle");
+    d.oracle = sim::oracle_params_load(oracle);
+  }
+}
+
 void common_flight(const Args &a, sim::FlightConfig &fc) {
   fc.duration_s = a.num("--duration", 180.0, 1.0, 3600.0);
   fc.tof.rate_hz = a.num("--tof-rate", 20.0, 1.0, 100.0);
@@ -158,6 +185,7 @@ void common_flight(const Args &a, sim::FlightConfig &fc) {
   fc.drone.tau_xy_s = a.num("--drone-tau", fc.drone.tau_xy_s, 0.02, 2.0);
   fc.drone.accel_max_mps2 = a.num("--drone-accel", fc.drone.accel_max_mps2, 0.1, 20.0);
   fc.drift.enabled = a.flag("--drift");
+  detector_options(a, fc);
   const std::string drone = a.str("--drone", sim::drone_model_name(fc.drone.model));
   if (!sim::drone_model_parse(drone, &fc.drone.model))
     throw UsageError("--drone: \"" + drone + "\" is not first-order or crazyflie");
@@ -205,6 +233,11 @@ sim::FlightConfig run_config(const Args &a) {
   fc.seed = static_cast<uint32_t>(a.integer("--seed", 1, 0, 0xffffffffL));
   common_flight(a, fc);
   link_options(a, fc);
+  fc.detector.frames_dir = a.str("--frames", "");
+  fc.detector.video_path = a.str("--video", "");
+  if ((!fc.detector.frames_dir.empty() || !fc.detector.video_path.empty()) &&
+      fc.detector.kind == "none")
+    throw UsageError("--frames and --video need --detector oracle or cnn");
   return fc;
 }
 
@@ -228,6 +261,13 @@ void run_print(const std::string &out, const sim::Room &room, const sim::FlightC
       res.cells_visited, res.cells_total, res.collisions, res.min_clearance_m, res.distance_m,
       res.sim_time_s, res.wall_time_s,
       res.wall_time_s > 0 ? res.sim_time_s / res.wall_time_s : 0.0);
+  const sim::DetectionResult &d = res.detection;
+  if (fc.detector.kind != "none")
+    std::printf(
+        "detector %s: %d frames, %d/%d objects found, %d false positives, %zu targets on "
+        "the STM32, link %u frames ok / %u dropped\n",
+        d.detector.c_str(), d.frames_processed, d.objects_found, d.objects_total, d.false_positives,
+        d.targets.size(), d.link_frames_ok, d.link_frames_dropped);
   std::printf("wrote %s/summary.json %s/trajectory.csv", out.c_str(), out.c_str());
   if (pictures)
     std::printf(" %s/heatmap.png %s/trajectory.png", out.c_str(), out.c_str());
@@ -237,10 +277,12 @@ void run_print(const std::string &out, const sim::Room &room, const sim::FlightC
 }
 
 int cmd_run(const Args &a) {
-  const sim::FlightConfig fc = run_config(a);
+  sim::FlightConfig fc = run_config(a);
   const std::string out = a.str("--out", "sim-out");
   const sim::Room room = sim::room_load(a.str("--room", "rooms/paper.json"));
   make_dir(out);
+  if (fc.detector.kind != "none")
+    fc.detector.samples_path = out + "/detector_samples.csv";
   const sim::FlightResult res = sim::flight_run(room, fc);
   sim::report_summary(out + "/summary.json", room, fc, res);
   sim::report_trajectory(out + "/trajectory.csv", res);
@@ -313,7 +355,8 @@ int cmd_check(const Args &a) {
 const std::set<std::string> &flight_values() {
   static const std::set<std::string> v = {
       "--room",        "--duration", "--seed",      "--out",         "--tof-rate",
-      "--tof-latency", "--tof-rays", "--drone-tau", "--drone-accel", "--drone"};
+      "--tof-latency", "--tof-rays", "--drone-tau", "--drone-accel", "--drone",
+      "--detector",    "--model",    "--model-id",  "--oracle",      "--threshold"};
   return v;
 }
 
@@ -326,7 +369,7 @@ std::set<std::string> flight_values_and(std::initializer_list<std::string> more)
 int main_run(int argc, char **argv, int first) {
   static const std::set<std::string> values =
       flight_values_and({"--policy", "--speed", "--lcm", "--log", "--node", "--connect-timeout-ms",
-                         "--setpoint-timeout-ms", "--pace"});
+                         "--setpoint-timeout-ms", "--pace", "--frames", "--video"});
   return cmd_run(Args(argc, argv, first, values, {"--drift", "--no-pictures", "--quiet"}));
 }
 
@@ -342,11 +385,12 @@ int main_check(int argc, char **argv, int first) {
 
 int main_help(int, char **, int) {
   std::fputs(kUsage, stdout);
+  std::fputs(sim::kCameraUsage, stdout);
   return 0;
 }
 
 // The subcommands: name -> entry point (argv[first] is its first option). Adding a command is
-// one line here; it throws UsageError (status 2), sim::RoomError (3) or
+// one line here; it throws UsageError or sim::CliUsageError (status 2), sim::RoomError (3) or
 // any std::exception (1).
 struct CommandSpec {
   const char *name;
@@ -356,6 +400,8 @@ constexpr CommandSpec kCommands[] = {
     {"run", main_run},
     {"sweep", main_sweep},
     {"check-room", main_check},
+    {"frame", sim::cmd_frame},
+    {"dataset", sim::cmd_dataset},
     {"help", main_help},
     {"--help", main_help},
     {"-h", main_help},
@@ -370,7 +416,7 @@ int dispatch(int argc, char **argv) {
 }
 
 int usage_error(const char *what) {
-  std::fprintf(stderr, "scout-sim: %s\n%s", what, kUsage);
+  std::fprintf(stderr, "scout-sim: %s\n%s%s", what, kUsage, sim::kCameraUsage);
   return 2;
 }
 
@@ -380,6 +426,8 @@ int main(int argc, char **argv) {
   try {
     return dispatch(argc, argv);
   } catch (const UsageError &e) {
+    return usage_error(e.what());
+  } catch (const sim::CliUsageError &e) {
     return usage_error(e.what());
   } catch (const sim::RoomError &e) {
     std::fprintf(stderr, "scout-sim: bad room file: %s\n", e.what());

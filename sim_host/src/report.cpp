@@ -60,7 +60,6 @@ void summary_detection(nlohmann::ordered_json &j, const FlightConfig &cfg,
   j["target_mean_error_m"] =
       confirmed ? nlohmann::ordered_json(err / confirmed) : nlohmann::ordered_json();
   j["render_ms"] = d.render_ms;
-  j["detect_ms"] = d.detect_ms;
 }
 
 }  // namespace

@@ -65,6 +65,13 @@ scout_add_unit_test(sim_flight_model SOURCES test_flight_model.cpp LIBS scout_si
 target_compile_definitions(sim_flight_model PRIVATE SCOUT_ROOMS_DIR="${rooms}")
 set_tests_properties(sim_flight_model PROPERTIES LABELS "unit;host;sim")
 
+# The closed loop: scoring, the oracle detector, detections into the STM32's target map.
+scout_add_unit_test(sim_closed_loop SOURCES test_closed_loop.cpp LIBS scout_sim PLATFORMS host
+                    TIMEOUT 600)
+target_compile_definitions(sim_closed_loop PRIVATE SCOUT_ROOMS_DIR="${rooms}"
+                                                   SCOUT_TEST_ROOMS="${CMAKE_CURRENT_SOURCE_DIR}/rooms")
+set_tests_properties(sim_closed_loop PROPERTIES LABELS "unit;host;sim")
+
 # The STM32 node's end of the GAP8 link (link_bytes_t over memq -> decoder -> target map).
 scout_add_unit_test(sim_stm32_link SOURCES test_stm32_link.cpp LIBS scout_sim PLATFORMS host
                     TIMEOUT 60)
@@ -91,6 +98,22 @@ foreach(p random wall spiral rotate)
                    -P ${here}/check_run.cmake)
   set_tests_properties(sim_policy_${p} PROPERTIES TIMEOUT 300 LABELS "sim")
 endforeach()
+
+# Short closed-loop flights through the CLI: the oracle, and the CNN (the 240x320 width-0.5
+# detector imported at build time; random weights, so it exercises the path, not detection).
+add_test(NAME sim_closed_loop_oracle
+         COMMAND ${CMAKE_COMMAND} -DSIM=${sim} -DROOM=${rooms}/paper.json -DDETECTOR=oracle
+                 -DDURATION=10 -DFRAMES_MIN=8 -DOUT=${out}/closed_oracle
+                 -P ${here}/check_closed_loop.cmake)
+set_tests_properties(sim_closed_loop_oracle PROPERTIES TIMEOUT 300 LABELS "sim")
+if(DEFINED ssd050_bin)
+  add_test(NAME sim_closed_loop_cnn
+           COMMAND ${CMAKE_COMMAND} -DSIM=${sim} -DROOM=${rooms}/paper.json -DDETECTOR=cnn
+                   -DMODEL=${ssd050_bin} -DDURATION=8 -DFRAMES_MIN=5 -DOUT=${out}/closed_cnn
+                   -P ${here}/check_closed_loop.cmake)
+  set_tests_properties(sim_closed_loop_cnn PROPERTIES TIMEOUT 600 LABELS "sim")
+  add_dependencies(scout-sim sim_gap8_ssd050)
+endif()
 
 add_test(NAME sim_determinism
          COMMAND ${CMAKE_COMMAND} -DSIM=${sim} -DROOM=${rooms}/paper.json -DOUT=${out}/determinism
@@ -139,6 +162,21 @@ sim_expect_fail(arg_none 2 "missing command.*usage:" ${sim})
 sim_expect_fail(arg_speeds 2 "--speeds: \"x\" is not a speed" ${sim} sweep --speeds 0.5,x)
 sim_expect_fail(arg_drone 2 "--drone: \"quad\" is not first-order or crazyflie"
                 ${sim} run --drone quad --room ${rooms}/paper.json)
+sim_expect_fail(arg_detector 2 "--detector: \"yolo\" is not none, oracle or cnn"
+                ${sim} run --detector yolo --room ${rooms}/paper.json)
+sim_expect_fail(arg_cnn_model 2 "--detector cnn needs --model FILE.bin"
+                ${sim} run --detector cnn --room ${rooms}/paper.json)
+sim_expect_fail(arg_frames_none 2 "--frames and --video need --detector oracle or cnn"
+                ${sim} run --frames ${out}/fail_frames --room ${rooms}/paper.json)
+sim_expect_fail(cnn_model_size 1 "camera"
+                ${sim} run --detector cnn --model ${SCOUT_ROOT}/models/ssd_tiny.bin
+                --room ${rooms}/paper.json --duration 2 --out ${out}/fail)
+sim_expect_fail(cnn_model_missing 1 "no-such.bin: cannot open the model file"
+                ${sim} run --detector cnn --model ${out}/no-such.bin --room ${rooms}/paper.json
+                --duration 2 --out ${out}/fail)
+sim_expect_fail(oracle_params 1 "bad_oracle.json: bias must be a finite number"
+                ${sim} run --detector oracle --oracle ${here}/rooms/bad_oracle.json
+                --room ${rooms}/paper.json --duration 2 --out ${out}/fail)
 sim_expect_fail(arg_lcm 2 "--lcm: \"tcp\" is not memq, udpm" ${sim} run --lcm tcp)
 # The camera commands (docs/sim.md, "Camera"): outputs, determinism, bad input.
 file(MAKE_DIRECTORY ${out}/frame)

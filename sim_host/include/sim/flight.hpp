@@ -75,7 +75,6 @@ struct DetectionResult {
   uint32_t link_frames_dropped = 0;  ///< corrupted or undecodable chunks and frames
   std::vector<TargetReport> targets;
   double render_ms = 0;  ///< wall time spent rendering frames
-  double detect_ms = 0;  ///< wall time spent in the detector
 };
 
 /// One row of trajectory.csv (one per firmware step).
