@@ -887,42 +887,68 @@ struct FrameRenderer::Impl {
     blurred.create(IW, IH, CV_32F);
     for (int u = 0; u < IW; ++u) {
       const float a = col_a[static_cast<size_t>(u)], k = col_k[static_cast<size_t>(u)];
+      const float fu_yaw = ifx * w * (1.0f + a * a);
+      yaw_box(u, fu_yaw);
       const float *dep = depth.ptr<float>(u);
       float *out = blurred.ptr<float>(u);
       for (int v = 0; v < IH; ++v) {
         const float b = row_b[static_cast<size_t>(v)];
         const float iz = 1.0f / std::max(dep[v] * k, 0.05f);  // camera depth Z = t k
-        // Scene motion in pixels (the drone turning left moves the scene right).
-        const float fu = ifx * (w * (1.0f + a * a) + T * (-vr + a * vf) * iz);
-        const float fv = ifx * (w * a * b + T * b * vf * iz);
-        out[v] = taps(u, v, fu, fv);
+        // Scene motion from the translation, pixels; where it matters, sample the whole motion
+        // (turn + translation) per pixel, else keep the turn's column average.
+        const float fu_t = ifx * T * (-vr + a * vf) * iz, fv_t = ifx * T * b * vf * iz;
+        if (std::fabs(fu_t) + std::fabs(fv_t) >= 0.5f)
+          out[v] = taps(u, v, fu_yaw + fu_t, ifx * w * a * b + fv_t);
       }
     }
     return true;
   }
 
+  // The turn moves the scene by fu pixels along u (the drone turning left moves it right): the
+  // mean of the columns along that motion, a vectorised sum of whole columns.
+  void yaw_box(int u, float fu) {
+    float *out = blurred.ptr<float>(u);
+    const float len = std::fabs(fu);
+    const int n = len < 0.5f ? 1 : std::min(static_cast<int>(len) + 2, 15);
+    std::fill(out, out + IH, 0.0f);
+    for (int i = 0; i < n; ++i) {
+      const float f = n == 1 ? 0.0f : static_cast<float>(i) / static_cast<float>(n - 1) - 0.5f;
+      const float su =
+          std::min(std::max(static_cast<float>(u) - f * fu, 0.0f), static_cast<float>(IW - 1));
+      const float *src = ideal.ptr<float>(static_cast<int>(su + 0.5f));
+      for (int v = 0; v < IH; ++v)
+        out[v] += src[v];
+    }
+    const float inv = 1.0f / static_cast<float>(n);
+    for (int v = 0; v < IH; ++v)
+      out[v] *= inv;
+  }
+
+  // Mean of n nearest samples along the motion (-f/2 .. +f/2) around (u, v).
   float taps(int u, int v, float fu, float fv) const {
+    const float *img = ideal.ptr<float>(0);
     const float len = std::max(std::fabs(fu), std::fabs(fv));
-    const int n = std::clamp(static_cast<int>(std::ceil(len)) + 1, 1, 15);
-    if (n == 1)
-      return ideal.at<float>(u, v);
+    const int n = std::min(static_cast<int>(len) + 2, 15);
+    if (len < 0.5f)
+      return img[static_cast<size_t>(u) * static_cast<size_t>(IH) + static_cast<size_t>(v)];
+    const float step = 1.0f / static_cast<float>(n - 1);
+    const float umax = static_cast<float>(IW - 1), vmax = static_cast<float>(IH - 1);
     float sum = 0;
     for (int i = 0; i < n; ++i) {
-      const float f = static_cast<float>(i) / static_cast<float>(n - 1) - 0.5f;
-      const int su =
-          std::clamp(static_cast<int>(std::lround(static_cast<float>(u) - f * fu)), 0, IW - 1);
-      const int sv =
-          std::clamp(static_cast<int>(std::lround(static_cast<float>(v) - f * fv)), 0, IH - 1);
-      sum += ideal.at<float>(su, sv);
+      const float f = static_cast<float>(i) * step - 0.5f;
+      const float su = std::min(std::max(static_cast<float>(u) - f * fu, 0.0f), umax);
+      const float sv = std::min(std::max(static_cast<float>(v) - f * fv, 0.0f), vmax);
+      sum += img[static_cast<size_t>(su + 0.5f) * static_cast<size_t>(IH) +
+                 static_cast<size_t>(sv + 0.5f)];
     }
     return sum / static_cast<float>(n);
   }
 
   // ---- per frame: lens, optics and sensor ----
 
-  // Kernel size for the optical blur: +-2 sigma, at least 3 taps.
+  // Kernel size for the optical blur: +-1.5 sigma (the next tap would weigh < 1 %), at least 3.
   static cv::Size blur_size(float sigma) {
-    const int k = 2 * static_cast<int>(std::ceil(2.0f * sigma)) + 1;
+    const int k = 2 * static_cast<int>(std::ceil(1.5f * sigma)) + 1;
     return cv::Size(std::max(3, k), std::max(3, k));
   }
 
@@ -1062,6 +1088,8 @@ struct FrameRenderer::Impl {
              std::vector<GtBox> &boxes_out) const {
     boxes_out.clear();
     const size_t no = objects.size();
+    if (std::all_of(vis.begin(), vis.end(), [](int c) { return c == 0; }))
+      return;  // nothing visible
     std::vector<int> bx0(no, W), by0(no, H), bx1(no, -1), by1(no, -1), area(no, 0);
     for (int v = 0; v < H; ++v)
       for (int u = 0; u < W; ++u) {
