@@ -675,6 +675,8 @@ struct FrameRenderer::Impl {
     const float inv = 1.0f / std::sqrt(rx * rx + ry * ry + 1e-12f);
     rx *= inv;
     ry *= inv;
+    if (c.mat == Material::kPillar)  // matt: no pattern, no highlight
+      return c.albedo * side_light(rx, ry, px, py) * E;
     const float phi = std::atan2(ry, rx);
     const float diffuse = side_light(rx, ry, px, py);
     // Specular term (plastic and metal): half vector of the view and the light, horizontal.
