@@ -41,8 +41,8 @@ void test_defaults() {
   UT_NEAR(pin.fx(), 160.0f / xu, 1e-3f);
 }
 
-// A point 2 m ahead, 0.5 m to the left, 0.2 m below the lens: x_c = -0.5... in camera
-// coordinates (x right, y down, z forward) it is (-0.5, 0.2, 2).
+// A point 2 m ahead of the lens, 0.5 m to its left and 0.2 m below it is (-0.5, 0.2, 2) in
+// camera coordinates (x right, y down, z forward).
 void check_projection(float k1, float k2) {
   const sim::CameraModel cam(rig(k1, k2));
   sim::DronePose d;
