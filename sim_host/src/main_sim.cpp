@@ -33,22 +33,23 @@ constexpr const char *kUsage =
     "                  [--duration S] [--seed N] [--out DIR] [--lcm memq|udpm|URL] [--log FILE]\n"
     "                  [--node inproc|process] [--pace X] [--connect-timeout-ms MS]\n"
     "                  [--setpoint-timeout-ms MS] [--no-pictures] [--quiet] [MODEL OPTIONS]\n"
+    "                  [DETECTOR OPTIONS] [--frames DIR] [--video FILE.mp4]\n"
     "  scout-sim sweep [--room FILE] [--policies all|all5|P,P,...] [--speeds V,V,...]\n"
     "                  [--runs N]\n"
     "                  [--jobs N] [--seed N] [--duration S] [--out DIR] [--no-progress]\n"
-    "                  [MODEL OPTIONS]\n"
+    "                  [MODEL OPTIONS] [DETECTOR OPTIONS] [--models M1,M2 [--model-ids 0,1]]\n"
     "  scout-sim check-room FILE...\n"
     "  scout-sim help\n"
-    "                  [--frames DIR] [--video FILE.mp4]\n"
     "model options: [--tof-rate HZ] [--tof-latency MS] [--tof-rays N] [--drift]\n"
     "               [--drone-tau S] [--drone-accel M/S2] [--drone first-order|crazyflie]\n"
-    "detector:      [--detector none|oracle|cnn] [--model FILE.bin] [--model-id 0|1|2]\n"
+    "detector options: [--detector none|oracle|cnn] [--model FILE.bin] [--model-id 0|1|2]\n"
     "               [--oracle PARAMS.json] [--threshold S]\n"
     "defaults: --room rooms/paper.json --policy random --speed 0.5 --duration 180 --seed 1\n"
     "          --out sim-out (run) / sweep-out (sweep) --lcm memq --policies all (the paper's\n"
     "          four; all5 adds frontier)\n"
     "          --speeds 0.1,0.5,1.0 --runs 5 --jobs 2 --tof-rate 20 --tof-latency 20\n"
-    "          --tof-rays 3 --drone-tau 0.15 --drone-accel 3 (no drift)\n"
+    "          --tof-rays 3 --drone-tau 0.15 --drone-accel 3 (no drift) --detector none\n"
+    "          --model-id 0 --threshold 0.3 (no trained model ships yet: cnn needs --model)\n"
     "exit status: 0 ok, 2 bad arguments, 3 bad room file, 1 other failure\n";
 
 struct UsageError : std::runtime_error {
@@ -163,7 +164,7 @@ void detector_options(const Args &a, sim::FlightConfig &fc) {
   d.model_path = a.str("--model", "");
   if (!d.model_path.empty() && d.kind != "cnn")
     throw UsageError("--model needs --detector cnn");
-  if (d.kind == "cnn" && d.model_path.empty())
+  if (d.kind == "cnn" && d.model_path.empty() && a.str("--models", "").empty())
     throw UsageError(
         "--detector cnn needs --model FILE.bin (no trained model ships yet; "
         "tools/nn/import_tflite.py converts a .tflite)");
@@ -294,6 +295,30 @@ int cmd_run(const Args &a) {
   return 0;
 }
 
+// --models M1,M2 [--model-ids I1,I2]: the closed-loop sweep flies every configuration with
+// each model; ids default to 0, 1, 2 in order (SSD 1.0x, 0.75x, 0.5x: timing and paper rows).
+void sweep_models(const Args &a, sim::SweepConfig &sc) {
+  const std::vector<std::string> paths = split(a.str("--models", ""));
+  const std::vector<std::string> ids = split(a.str("--model-ids", ""));
+  if (paths.empty() && ids.empty())
+    return;
+  if (sc.flight.detector.kind != "cnn" || !sc.flight.detector.model_path.empty())
+    throw UsageError("--models needs --detector cnn (and no --model)");
+  if (paths.size() > 3 || (!ids.empty() && ids.size() != paths.size()))
+    throw UsageError("--models: one to three files, and as many --model-ids");
+  for (size_t i = 0; i < paths.size(); ++i) {
+    sim::SweepModel m;
+    m.path = paths[i];
+    m.id = static_cast<int>(i);
+    if (!ids.empty()) {
+      if (ids[i] != "0" && ids[i] != "1" && ids[i] != "2")
+        throw UsageError("--model-ids: \"" + ids[i] + "\" is not 0, 1 or 2");
+      m.id = ids[i][0] - '0';
+    }
+    sc.models.push_back(m);
+  }
+}
+
 int cmd_sweep(const Args &a) {
   if (!a.positional().empty())
     throw UsageError("unexpected argument " + a.positional()[0]);
@@ -324,6 +349,7 @@ int cmd_sweep(const Args &a) {
   sc.seed = static_cast<uint32_t>(a.integer("--seed", 1, 0, 0xffffffffL));
   sc.progress = !a.flag("--no-progress");
   common_flight(a, sc.flight);
+  sweep_models(a, sc);
   const std::string out = a.str("--out", "sweep-out");
   const sim::Room room = sim::room_load(a.str("--room", "rooms/paper.json"));
   make_dir(out);
@@ -375,7 +401,7 @@ int main_run(int argc, char **argv, int first) {
 
 int main_sweep(int argc, char **argv, int first) {
   static const std::set<std::string> values =
-      flight_values_and({"--policies", "--speeds", "--runs", "--jobs"});
+      flight_values_and({"--policies", "--speeds", "--runs", "--jobs", "--models", "--model-ids"});
   return cmd_sweep(Args(argc, argv, first, values, {"--drift", "--no-progress"}));
 }
 

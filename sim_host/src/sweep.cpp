@@ -100,10 +100,13 @@ namespace {
 // The flights of cfg in output order: policy, speed, run.
 std::vector<SweepRun> sweep_plan(const SweepConfig &cfg) {
   std::vector<SweepRun> runs;
-  for (const auto &p : cfg.policies)
-    for (double s : cfg.speeds)
-      for (int r = 0; r < cfg.runs; ++r)
-        runs.push_back({p, s, cfg.seed + static_cast<uint32_t>(r), FlightResult()});
+  const int models = std::max<int>(1, static_cast<int>(cfg.models.size()));
+  for (int m = 0; m < models; ++m)
+    for (const auto &p : cfg.policies)
+      for (double s : cfg.speeds)
+        for (int r = 0; r < cfg.runs; ++r)
+          runs.push_back({p, s, cfg.seed + static_cast<uint32_t>(r), FlightResult(),
+                          cfg.models.empty() ? -1 : m});
   return runs;
 }
 
@@ -151,6 +154,13 @@ FlightConfig flight_config_for(const SweepConfig &cfg, const SweepRun &run) {
   fc.seed = run.seed;
   fc.record = false;
   fc.log_path.clear();
+  if (run.model >= 0) {
+    fc.detector.model_path = cfg.models[static_cast<size_t>(run.model)].path;
+    fc.detector.model_id = cfg.models[static_cast<size_t>(run.model)].id;
+  }
+  fc.detector.frames_dir.clear();
+  fc.detector.video_path.clear();
+  fc.detector.samples_path.clear();
   return fc;
 }
 
@@ -396,6 +406,7 @@ void sweep_write(const std::string &dir, const Room &room, const SweepConfig &cf
                        "Coverage after " + speed_tag(cfg.flight.duration_s) + " s: " + room.name,
                        dir + "/coverage.png");
   write_heatmaps(dir, room, cfg, res);
+  sweep_write_detection(dir, room, cfg, res);
 }
 
 }  // namespace sim

@@ -65,10 +65,15 @@ class DetectionScorer {
 ///   z = bias + size_gain * ln(visible box height, px) + dist_gain * distance_m
 ///       + blur_gain * blur_px + visible_gain * visible fraction,
 /// the model that tools/sim/fit_oracle.py fits to measured CNN results on rendered frames.
+/// Defaults: a prior, not a fit (no trained model ships yet, so there is no CNN to fit it to):
+/// an SSD on a 320x240 frame, whose smallest anchors are 24 px (scale 0.1 of 240), finds an
+/// unblurred, fully visible bottle 1.8 m away (24 px tall) with probability 0.4 per frame, at
+/// 1.1 m (40 px) with 0.8 and at 3.7 m (12 px) with 0.03; half occluded divides the odds by e.
+/// Refit with tools/sim/fit_oracle.py once trained models exist (docs/detector.md).
 struct OracleParams {
-  float bias = -6.0f;                       ///< logistic intercept
-  float size_gain = 2.0f;                   ///< per ln(px) of the visible box height
-  float dist_gain = -0.8f;                  ///< per metre of horizontal distance
+  float bias = -11.0f;                      ///< logistic intercept
+  float size_gain = 3.0f;                   ///< per ln(px) of the visible box height
+  float dist_gain = -0.5f;                  ///< per metre of horizontal distance
   float blur_gain = -0.15f;                 ///< per pixel of motion blur over the exposure
   float visible_gain = 2.0f;                ///< per unit of visible fraction
   float min_height_px = 6;                  ///< smaller boxes are never detected
