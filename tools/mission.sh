@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
 # The project's main job (README): installs what it needs, builds the optimized host tree and flies
-# one simulated mission with the paper's defaults (room of Sec. IV-B, pseudo-random policy,
-# 0.5 m/s, 180 s, seed 1). Extra arguments are passed to `scout-sim run` and override the defaults.
+# one simulated closed-loop mission with the paper's defaults (room of Sec. IV-B with its three
+# bottles and three tin cans, pseudo-random policy, 0.5 m/s, 180 s, seed 1): the AI-deck camera's
+# frames go to the detector at the GAP8's frame rate, its detections cross the link to the STM32,
+# whose target map places the objects. The detector is the oracle until trained models ship
+# (`--detector cnn --model FILE.bin` runs the int8 network instead). Extra arguments are passed
+# to `scout-sim run` and override the defaults.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=${JOBS:-$(nproc)}
@@ -17,8 +21,9 @@ if [ ! -x "$SIM" ]; then
   exit 1
 fi
 mkdir -p "$OUT"
-"$SIM" run --room rooms/paper.json --policy random --speed 0.5 --duration 180 --seed 1 --out "$OUT" "$@"
+"$SIM" run --room rooms/paper.json --policy random --speed 0.5 --duration 180 --seed 1 \
+  --detector oracle --video "$OUT/flight.mp4" --out "$OUT" "$@"
 echo
 echo "mission outputs in $OUT/:"
 ls -1 "$OUT"
-echo "pictures: $OUT/heatmap.png $OUT/trajectory.png"
+echo "pictures: $OUT/heatmap.png $OUT/trajectory.png; video: $OUT/flight.mp4 (top view | camera)"

@@ -249,8 +249,10 @@ void run_pictures(const std::string &out, const sim::Room &room, const sim::Flig
                 fc.policy.c_str(), fc.speed_mps, fc.seed, 100 * res.coverage, res.cells_visited,
                 res.cells_total);
   sim::render_heatmap(room, res.occupancy, title, out + "/heatmap.png");
-  sim::render_trajectory(room, res.trajectory, res.objects_first_seen_s, title,
-                         out + "/trajectory.png");
+  // Objects drawn filled: found by the detector in the closed loop, else in the camera's view.
+  const std::vector<double> &found =
+      fc.detector.kind != "none" ? res.detection.first_detection_s : res.objects_first_seen_s;
+  sim::render_trajectory(room, res.trajectory, found, title, out + "/trajectory.png");
 }
 
 void run_print(const std::string &out, const sim::Room &room, const sim::FlightConfig &fc,
