@@ -392,6 +392,10 @@ static bool frontier_plan(const frontier_ctx_t *x) {
     p->grid.visited = 0;
     explore_frontier_mark_visited(&p->grid, p->cell);
     p->passes++;
+    // The camera looks along the held heading: the next pass looks the other way (objects in
+    // the corners behind the first pass's heading come into view).
+    p->heading_deg = angle_wrap_deg(p->heading_deg + 180.0f);
+    p->turns++;
     p->plan = explore_frontier_search(&p->grid, &p->search, p->cell, p->plan.move);
   }
   if (p->plan.target == EXPLORE_FRONTIER_NONE) {

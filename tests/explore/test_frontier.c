@@ -231,6 +231,8 @@ void test_frontier_blocked(void) {
   pol_run(&f, &c, 50 * 60);
   // The room is 8 x 5 cells; all of them are visited within a minute, without a contact.
   UT_CHECK(g_pol.passes >= 1u);
+  // Each new pass holds the opposite heading (the camera looks the other way).
+  UT_NEAR(g_pol.heading_deg, (g_pol.passes & 1u) != 0u ? 180.0f : 0.0f, 1e-6f);
   UT_CHECK(f.min_clearance_m > 0.2f);
   // Now a pillar box in the middle of a lane: hits mark it, and the walk goes around it.
   fx_init(&f, 0.75f, 1.25f, 0.0f);
