@@ -141,6 +141,7 @@ class DetectorNode : public FlightNode {
     Gap8NodeConfig g;
     g.model_path = cfg_.model_path;
     g.model_id = cfg_.model_id;
+    g.threads = cfg_.threads;
     g.detector.camera_w = cfg_.rig.width;
     g.detector.camera_h = cfg_.rig.height;
     gap8_ = std::make_unique<Gap8Node>(ctx.bus.lcm(), g);

@@ -43,13 +43,14 @@ constexpr const char *kUsage =
     "model options: [--tof-rate HZ] [--tof-latency MS] [--tof-rays N] [--drift]\n"
     "               [--drone-tau S] [--drone-accel M/S2] [--drone first-order|crazyflie]\n"
     "detector options: [--detector none|oracle|cnn] [--model FILE.bin] [--model-id 0|1|2]\n"
-    "               [--oracle PARAMS.json] [--threshold S]\n"
+    "               [--oracle PARAMS.json] [--threshold S] [--detector-threads N]\n"
     "defaults: --room rooms/paper.json --policy random --speed 0.5 --duration 180 --seed 1\n"
     "          --out sim-out (run) / sweep-out (sweep) --lcm memq --policies all (the paper's\n"
     "          four; all5 adds frontier)\n"
     "          --speeds 0.1,0.5,1.0 --runs 5 --jobs 2 --tof-rate 20 --tof-latency 20\n"
     "          --tof-rays 3 --drone-tau 0.15 --drone-accel 3 (no drift) --detector none\n"
-    "          --model-id 0 --threshold 0.3 (no trained model ships yet: cnn needs --model)\n"
+    "          --model-id 0 --threshold 0.3 --detector-threads 2 (no trained model ships\n"
+    "          yet: cnn needs --model)\n"
     "exit status: 0 ok, 2 bad arguments, 3 bad room file, 1 other failure\n";
 
 struct UsageError : std::runtime_error {
@@ -169,6 +170,7 @@ void detector_options(const Args &a, sim::FlightConfig &fc) {
         "--detector cnn needs --model FILE.bin (no trained model ships yet; "
         "tools/nn/import_tflite.py converts a .tflite)");
   d.model_id = static_cast<int>(a.integer("--model-id", 0, 0, 2));
+  d.threads = static_cast<int>(a.integer("--detector-threads", 2, 1, 8));
   d.score_threshold = static_cast<float>(a.num("--threshold", 0.3, 0.0, 1.0));
   const std::string oracle = a.str("--oracle", "");
   if (!oracle.empty()) {
@@ -382,9 +384,10 @@ int cmd_check(const Args &a) {
 // Value options and flags every flight command takes.
 const std::set<std::string> &flight_values() {
   static const std::set<std::string> v = {
-      "--room",        "--duration", "--seed",      "--out",         "--tof-rate",
-      "--tof-latency", "--tof-rays", "--drone-tau", "--drone-accel", "--drone",
-      "--detector",    "--model",    "--model-id",  "--oracle",      "--threshold"};
+      "--room",        "--duration",    "--seed",      "--out",
+      "--tof-rate",    "--tof-latency", "--tof-rays",  "--drone-tau",
+      "--drone-accel", "--drone",       "--detector",  "--model",
+      "--model-id",    "--oracle",      "--threshold", "--detector-threads"};
   return v;
 }
 

@@ -22,10 +22,11 @@ namespace sim {
 /// The closed loop (detection.hpp, flight_detector.cpp): which detector looks at the AI-deck
 /// camera's frames, and what is kept of them.
 struct DetectorConfig {
-  std::string kind = "none";     ///< none (geometric view only) | oracle | cnn
-  std::string model_path;        ///< cnn: scout model file (.bin)
-  int model_id = 0;              ///< cnn: link model id (0 SSD 1.0, 1 0.75, 2 0.5): timing row
-  OracleParams oracle;           ///< oracle: detection model
+  std::string kind = "none";  ///< none (geometric view only) | oracle | cnn
+  std::string model_path;     ///< cnn: scout model file (.bin)
+  int model_id = 0;           ///< cnn: link model id (0 SSD 1.0, 1 0.75, 2 0.5): timing row
+  int threads = 2;      ///< cnn: host threads per inference, 1..8 (the same bytes; 2 = both cores)
+  OracleParams oracle;  ///< oracle: detection model
   float score_threshold = 0.3f;  ///< an object is found by a detection scored at least this
   CameraRigParams rig;           ///< the AI-deck camera
   std::string frames_dir;        ///< "" or a folder for every processed frame with its boxes
