@@ -21,6 +21,8 @@
 // Stop before a change of direction for this long per m/s of speed (the simulated drone, 0.15 s
 // lag and 3 m/s^2, stops from 1 m/s in about 0.4 s).
 #define SETTLE_MS_PER_MPS 400.0f
+// Reversals of the first move without a new cell visited before the target is given up.
+#define REVERSALS_MAX 4u
 // Speed toward a sensor whose reading is not fresh.
 #define BLIND_SPEED_MPS 0.1f
 
@@ -322,6 +324,8 @@ void explore_frontier_reset(explore_frontier_t *p, const explore_config_t *cfg,
   p->settle_ms = 0;
   p->blocked = 0;
   p->passes = 0;
+  p->seen_visited = p->grid.visited;
+  p->reversals = 0;
   p->turns = 0;
 }
 
@@ -381,22 +385,49 @@ static void enter_wall(const frontier_ctx_t *x) {
 }
 
 // A search from the drone's cell; with nothing left, a new pass over the visited cells.
+// Nothing left: forget the visited cells and the given-up ones, and start again.
+static void new_pass(explore_frontier_t *p) {
+  clear_plane(p->grid.visited_bits);
+  clear_plane(p->grid.blocked_bits);
+  p->grid.visited = 0;
+  explore_frontier_mark_visited(&p->grid, p->cell);
+  p->passes++;
+  // The camera looks along the held heading: the next pass looks the other way (objects in
+  // the corners behind the first pass's heading come into view).
+  p->heading_deg = angle_wrap_deg(p->heading_deg + 180.0f);
+  p->turns++;
+}
+
+// Back and forth without a new cell visited: the target flips between paths as the map does (a
+// cell beside a door frame seen free and occupied in turn). REVERSALS_MAX reversals give it up.
+static bool livelock(explore_frontier_t *p, int prev_move) {
+  if (p->grid.visited != p->seen_visited) {
+    p->seen_visited = p->grid.visited;
+    p->reversals = 0;
+    return false;
+  }
+  if (prev_move == EXPLORE_FRONTIER_NONE || p->plan.target == EXPLORE_FRONTIER_NONE ||
+      p->plan.move != (prev_move + 2) % EXPLORE_FRONTIER_MOVES) {
+    return false;
+  }
+  p->reversals++;
+  return p->reversals >= REVERSALS_MAX;
+}
+
 static bool frontier_plan(const frontier_ctx_t *x) {
   explore_frontier_t *p = x->p;
   int prev_move = p->plan.move;
   p->plan_ms = 0;
   p->plan = explore_frontier_search(&p->grid, &p->search, p->cell, prev_move);
+  if (livelock(p, prev_move)) {
+    explore_frontier_block(&p->grid, p->plan.target);
+    p->blocked++;
+    p->reversals = 0;
+    p->plan = explore_frontier_search(&p->grid, &p->search, p->cell, prev_move);
+  }
   if (p->plan.target == EXPLORE_FRONTIER_NONE && p->grid.visited > 1u) {
-    clear_plane(p->grid.visited_bits);
-    clear_plane(p->grid.blocked_bits);
-    p->grid.visited = 0;
-    explore_frontier_mark_visited(&p->grid, p->cell);
-    p->passes++;
-    // The camera looks along the held heading: the next pass looks the other way (objects in
-    // the corners behind the first pass's heading come into view).
-    p->heading_deg = angle_wrap_deg(p->heading_deg + 180.0f);
-    p->turns++;
-    p->plan = explore_frontier_search(&p->grid, &p->search, p->cell, p->plan.move);
+    new_pass(p);
+    p->plan = explore_frontier_search(&p->grid, &p->search, p->cell, prev_move);
   }
   if (p->plan.target == EXPLORE_FRONTIER_NONE) {
     return false;

@@ -82,17 +82,19 @@ typedef struct explore_frontier {
   explore_frontier_grid_t grid;
   explore_frontier_search_t search;
   explore_frontier_plan_t plan;
-  explore_wall_t wall;   ///< the fallback
-  float heading_deg;     ///< held heading, a multiple of 90 deg
-  int16_t cell;          ///< cell of the estimate, NONE outside the grid
-  int16_t waypoint;      ///< cell the drone flies to, NONE when none
-  uint32_t plan_ms;      ///< time since the last search
-  uint32_t progress_ms;  ///< time since the waypoint was set or entered
-  uint32_t blocked_ms;   ///< time the sensor toward the waypoint has shown it blocked
-  uint32_t settle_ms;    ///< stop still to go before flying in a new direction
-  uint32_t blocked;      ///< waypoints given up
-  uint32_t passes;       ///< visited plane cleared because nothing was left
-  uint32_t turns;        ///< heading changes and fallback turns
+  explore_wall_t wall;    ///< the fallback
+  float heading_deg;      ///< held heading, a multiple of 90 deg
+  int16_t cell;           ///< cell of the estimate, NONE outside the grid
+  int16_t waypoint;       ///< cell the drone flies to, NONE when none
+  uint32_t plan_ms;       ///< time since the last search
+  uint32_t progress_ms;   ///< time since the waypoint was set or entered
+  uint32_t blocked_ms;    ///< time the sensor toward the waypoint has shown it blocked
+  uint32_t settle_ms;     ///< stop still to go before flying in a new direction
+  uint32_t blocked;       ///< waypoints given up
+  uint32_t passes;        ///< visited plane cleared because nothing was left
+  uint16_t seen_visited;  ///< grid.visited when the reversals were last counted from 0
+  uint8_t reversals;      ///< first-move reversals since (a livelock gives its target up)
+  uint32_t turns;         ///< heading changes and fallback turns
 } explore_frontier_t;
 
 /// Empties the grid and centres it on (x, y) (the centre of cell (DIM/2, DIM/2)).
