@@ -59,4 +59,11 @@ if(SCOUT_PLATFORM STREQUAL "host" AND TARGET scout-sim)
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/corridor_sim
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/corridor_sim.cmake)
   set_tests_properties(explore_corridor_sim PROPERTIES TIMEOUT 300 LABELS "sim;explore")
+  # The fifth policy's claim: >= 95 % of the paper room at 0.5 and 1.0 m/s, no collision.
+  add_test(NAME explore_frontier_sim
+           COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:scout-sim>
+                   -DROOM=${SCOUT_ROOT}/rooms/paper.json
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/frontier_sim
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/frontier_sim.cmake)
+  set_tests_properties(explore_frontier_sim PROPERTIES TIMEOUT 300 LABELS "sim;explore")
 endif()

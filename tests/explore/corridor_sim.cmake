@@ -1,7 +1,8 @@
-# Every flight of a small corridor sweep (wall-following and spiral, seeds 1..5, 0.5 and 1.0 m/s)
+# Every flight of a small corridor sweep (wall-following, spiral and frontier, seeds 1..5, 0.5
+# and 1.0 m/s)
 # must be collision-free: a door frame's end lies between the front and side sensors' views.
 file(REMOVE_RECURSE ${OUT})
-execute_process(COMMAND ${SIM} sweep --room ${ROOM} --policies wall,spiral --speeds 0.5,1.0
+execute_process(COMMAND ${SIM} sweep --room ${ROOM} --policies wall,spiral,frontier --speeds 0.5,1.0
                         --runs 5 --jobs 2 --seed 1 --no-progress --out ${OUT}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE so ERROR_VARIABLE se)
 message("${so}${se}")
@@ -10,8 +11,8 @@ if(NOT rc EQUAL 0)
 endif()
 file(STRINGS ${OUT}/sweep.csv rows)
 list(LENGTH rows n)
-if(NOT n EQUAL 21)
-  message(FATAL_ERROR "sweep.csv has ${n} lines, expected a header and 20 flights")
+if(NOT n EQUAL 31)
+  message(FATAL_ERROR "sweep.csv has ${n} lines, expected a header and 30 flights")
 endif()
 list(REMOVE_AT rows 0)
 set(bad "")
@@ -30,4 +31,4 @@ endforeach()
 if(bad)
   message(FATAL_ERROR "collisions in the corridor:${bad}")
 endif()
-message("20 corridor flights, no collision")
+message("30 corridor flights, no collision")

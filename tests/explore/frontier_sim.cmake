@@ -1,0 +1,33 @@
+# The frontier policy in the paper's room (seeds 1..5, 0.5 and 1.0 m/s): every flight covers at
+# least 95 % of the 143 cells in 180 s without a collision.
+file(REMOVE_RECURSE ${OUT})
+execute_process(COMMAND ${SIM} sweep --room ${ROOM} --policies frontier --speeds 0.5,1.0
+                        --runs 5 --jobs 2 --seed 1 --no-progress --out ${OUT}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE so ERROR_VARIABLE se)
+message("${so}${se}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "scout-sim sweep failed with status ${rc}")
+endif()
+file(STRINGS ${OUT}/sweep.csv rows)
+list(LENGTH rows n)
+if(NOT n EQUAL 11)
+  message(FATAL_ERROR "sweep.csv has ${n} lines, expected a header and 10 flights")
+endif()
+list(REMOVE_AT rows 0)
+set(bad "")
+foreach(row ${rows})
+  string(REPLACE "," ";" f "${row}")
+  list(GET f 1 speed)
+  list(GET f 3 seed)
+  list(GET f 5 cells)
+  list(GET f 7 collisions)
+  message("frontier ${speed} m/s seed ${seed}: ${cells} / 143 cells, ${collisions} collisions")
+  # 95 % of 143 cells is 135.85: at least 136.
+  if(cells LESS 136 OR NOT collisions EQUAL 0)
+    string(APPEND bad " ${speed}/seed${seed}")
+  endif()
+endforeach()
+if(bad)
+  message(FATAL_ERROR "frontier below 95 % or colliding in the paper room:${bad}")
+endif()
+message("10 paper-room frontier flights, all >= 95 %, no collision")
