@@ -349,18 +349,20 @@ struct FrameRenderer::Impl {
   // Ideal image extent: every output pixel's ray, turned into the level camera, must land in it.
   void build_lens() {
     const float pitch = cam.params().pitch_deg * kDeg;
-    const Eigen::Matrix3f rx =
-        Eigen::AngleAxisf(pitch, Eigen::Vector3f::UnitX()).toRotationMatrix();
+    const float pc = std::cos(pitch), ps = std::sin(pitch);
     std::vector<Eigen::Vector2f> pin(static_cast<size_t>(W) * static_cast<size_t>(H));
     float umin = 1e9f, umax = -1e9f, vmin = 1e9f, vmax = -1e9f;
     for (int v = 0; v < H; ++v)
       for (int u = 0; u < W; ++u) {
-        const Eigen::Vector3f d =
-            rx * cam.ray_camera(Eigen::Vector2f(static_cast<float>(u), static_cast<float>(v)));
-        if (!(d.z() > 0.15f))
+        // Scalar math: these loops run once per renderer, and Eigen is slow without optimisation.
+        float xu, yu;
+        undistort((static_cast<float>(u) - cam.cx()) / cam.fx(),
+                  (static_cast<float>(v) - cam.cy()) / cam.fx(), xu, yu);
+        const float dy = pc * yu - ps, dz = ps * yu + pc;  // pitch: rx * (xu, yu, 1)
+        if (!(dz > 0.15f * std::sqrt(xu * xu + yu * yu + 1.0f)))
           throw std::invalid_argument(
               "camera: pitch_deg turns part of the view too close to vertical to render");
-        const Eigen::Vector2f q(d.x() / d.z(), d.y() / d.z());
+        const Eigen::Vector2f q(xu / dz, dy / dz);
         pin[static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u)] = q;
         umin = std::min(umin, q.x());
         umax = std::max(umax, q.x());
@@ -400,7 +402,7 @@ struct FrameRenderer::Impl {
       row_b[static_cast<size_t>(v)] = b;
       inv_b[static_cast<size_t>(v)] = b != 0 ? 1.0f / b : 0.0f;
     }
-    build_in_frame(rx);
+    build_in_frame(pc, ps);
   }
 
   // Bilinear lens map: per output pixel the ideal sample's index and its two fractions.
@@ -418,18 +420,39 @@ struct FrameRenderer::Impl {
       }
   }
 
-  void build_in_frame(const Eigen::Matrix3f &rx) {
+  // Inverse of distort() on the normalised radius (Newton), as CameraModel::undistort.
+  void undistort(float xd, float yd, float &xu, float &yu) const {
+    const float k1 = cam.params().k1, k2 = cam.params().k2;
+    const float rd = std::sqrt(xd * xd + yd * yd);
+    float r = rd;
+    for (int i = 0; i < 20 && rd > 1e-9f; ++i) {
+      const float r2 = r * r;
+      const float step = (r * (1.0f + k1 * r2 + k2 * r2 * r2) - rd) /
+                         (1.0f + 3.0f * k1 * r2 + 5.0f * k2 * r2 * r2);
+      r -= step;
+      if (std::fabs(step) < 1e-7f * (1.0f + r))
+        break;
+    }
+    const float f = rd > 1e-9f ? r / rd : 1.0f;
+    xu = xd * f;
+    yu = yd * f;
+  }
+
+  void build_in_frame(float pc, float ps) {
     in_frame.assign(static_cast<size_t>(IW) * static_cast<size_t>(IH), 0);
-    const Eigen::Matrix3f back = rx.transpose();
+    const float k1 = cam.params().k1, k2 = cam.params().k2, f = cam.fx();
     for (int u = 0; u < IW; ++u)
       for (int v = 0; v < IH; ++v) {
-        const Eigen::Vector3f d = back * Eigen::Vector3f(col_a[static_cast<size_t>(u)],
-                                                         row_b[static_cast<size_t>(v)], 1.0f);
-        Eigen::Vector2f px;
-        if (!cam.project_camera(d, px))
+        // The level ray (a, b, 1) in the pitched camera: rx^T * (a, b, 1).
+        const float a = col_a[static_cast<size_t>(u)], b = row_b[static_cast<size_t>(v)];
+        const float y = pc * b + ps, z = -ps * b + pc;
+        if (!(z > 1e-3f))
           continue;
-        if (px.x() >= -0.5f && px.x() < static_cast<float>(W) - 0.5f && px.y() >= -0.5f &&
-            px.y() < static_cast<float>(H) - 0.5f)
+        const float xu = a / z, yu = y / z, r2 = xu * xu + yu * yu;
+        const float d = 1.0f + k1 * r2 + k2 * r2 * r2;
+        const float px = f * xu * d + cam.cx(), py = f * yu * d + cam.cy();
+        if (px >= -0.5f && px < static_cast<float>(W) - 0.5f && py >= -0.5f &&
+            py < static_cast<float>(H) - 0.5f)
           in_frame[static_cast<size_t>(u) * static_cast<size_t>(IH) + static_cast<size_t>(v)] = 1;
       }
   }
