@@ -217,6 +217,40 @@ void test_frontier_states(void) {
   UT_EQ(g_pol.state, EXPLORE_FRONTIER_GO);
 }
 
+// A livelock is broken: a drone whose estimate flips between two cells, with one target 4 cells
+// to the left of one and 4 to the right of the other, reverses its first move at every search;
+// the fourth reversal without a new cell visited gives the target of that search up.
+void test_frontier_livelock(void) {
+  explore_config_t c;
+  explore_config_default(&c);
+  explore_sense_t s = {{4.0f, 4.0f, 4.0f, 4.0f}, 0u, 0.0f, 0.0f, 0.0f, 20u};
+  explore_frontier_reset(&g_pol, &c, &s);
+  // Row 20: cells 16..25 free, 17..24 visited; targets 16 and 25. No fresh ranges: no casts.
+  for (int ix = 16; ix <= 25; ++ix) {
+    explore_frontier_set_free(&g_pol.grid, cell_at(ix, MID));
+    if (ix >= 17 && ix <= 24) {
+      explore_frontier_mark_visited(&g_pol.grid, cell_at(ix, MID));
+    }
+  }
+  explore_cmd_t cmd;
+  explore_frontier_step(&g_pol, &c, &s, &cmd);
+  UT_EQ(g_pol.state, EXPLORE_FRONTIER_GO);
+  // Searches 2..4 reverse the first one's move (+x from cell 21, -x from cell 20, ...).
+  for (int k = 1; k <= 4; ++k) {
+    s.x = (k & 1) != 0 ? 0.5f : 0.0f;  // cells 21 and 20 in turn
+    explore_frontier_step(&g_pol, &c, &s, &cmd);
+    UT_EQ(g_pol.plan.move, (k & 1) != 0 ? 0 : 2);
+    UT_EQ(g_pol.blocked, 0);
+  }
+  // The fourth reversal: the +x target (25) is given up and the search goes to 16.
+  s.x = 0.5f;
+  explore_frontier_step(&g_pol, &c, &s, &cmd);
+  UT_EQ(g_pol.blocked, 1);
+  UT_CHECK(explore_frontier_is_blocked(&g_pol.grid, cell_at(25, MID)));
+  UT_EQ(g_pol.plan.target, cell_at(16, MID));
+  UT_EQ(g_pol.plan.move, 2);
+}
+
 // A small room (8 x 5 cells) is covered within a minute; a 0.5 m box in the middle of it is
 // mapped from its hits, never entered, and walked around.
 void test_frontier_blocked(void) {

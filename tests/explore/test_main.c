@@ -39,6 +39,7 @@ static const ut_case_t k_cases[] = {
     UT_CASE(test_frontier_search),
     UT_CASE(test_frontier_states),
     UT_CASE(test_frontier_blocked),
+    UT_CASE(test_frontier_livelock),
     UT_CASE(test_frontier_mission),
 };
 

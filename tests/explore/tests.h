@@ -39,6 +39,7 @@ void test_frontier_grid(void);
 void test_frontier_search(void);
 void test_frontier_states(void);
 void test_frontier_blocked(void);
+void test_frontier_livelock(void);
 void test_frontier_mission(void);
 
 #endif
