@@ -160,7 +160,11 @@ class DetectorNode : public FlightNode {
     motion.vx = static_cast<float>(t.vx), motion.vy = static_cast<float>(t.vy);
     motion.yaw_rate_dps = static_cast<float>(t.yaw_rate_dps);
     Frame frame;
-    renderer_.render(pose, motion, next_frame_, frame);
+    // The oracle needs only the ground truth, unless the frames are kept for pictures.
+    if (gap8_ || media_.wants_images())
+      renderer_.render(pose, motion, next_frame_, frame);
+    else
+      renderer_.render_truth(pose, frame.boxes);
     render_ms_ += ms_since(t0);
     const uint32_t capture_ms = static_cast<uint32_t>(std::lround(t_s * 1000.0));
     Pending p;

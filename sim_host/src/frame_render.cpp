@@ -272,6 +272,7 @@ struct FrameRenderer::Impl {
   cv::Mat ideal, depth, blurred, remapped, optics, signal;  // ideal/depth: CV_32F IW x IH
   std::vector<uint8_t> ids;                                 // ideal, 0 = none, 1 + object index
   std::vector<int> vis_count;
+  bool shading = true;  // false: shade() fills depth and ids only (ground truth without pixels)
   Eigen::Isometry3f level;
   float ex = 0, ey = 0, ez = 0, cyaw = 1, syaw = 0;
 
@@ -813,11 +814,11 @@ struct FrameRenderer::Impl {
       if (b > 0) {
         const float t = fz * ib;
         c.dep[v] = t;
-        c.out[v] = floor_map.at(ex + t * c.dx, ey + t * c.dy);
+        c.out[v] = shading ? floor_map.at(ex + t * c.dx, ey + t * c.dy) : 0.0f;
       } else if (b < 0) {
         const float t = cz * ib;
         c.dep[v] = t;
-        c.out[v] = ceil_map.at(ex + t * c.dx, ey + t * c.dy);
+        c.out[v] = shading ? ceil_map.at(ex + t * c.dx, ey + t * c.dy) : 0.0f;
       } else {
         c.dep[v] = 1e30f;
         c.out[v] = 0;
@@ -831,7 +832,7 @@ struct FrameRenderer::Impl {
     for (int v = v0; v <= v1; ++v) {
       c.dep[v] = x.t_in;
       c.id[v] = 0;
-      c.out[v] = wall_tex.at_cm(sw, ez - tk * row_b[static_cast<size_t>(v)]);
+      c.out[v] = shading ? wall_tex.at_cm(sw, ez - tk * row_b[static_cast<size_t>(v)]) : 0.0f;
     }
   }
 
@@ -843,6 +844,8 @@ struct FrameRenderer::Impl {
   }
 
   float shade_hit(const Hit &x, Surf surf, float t, float z, const Column &c) const {
+    if (!shading)
+      return 0.0f;
     if (x.kind == Kind::kWall)
       return wall_tex.at_cm(walls[x.prim].s0 + x.lambda * walls[x.prim].len, z);
     (void)t;
@@ -1175,6 +1178,19 @@ const Room &FrameRenderer::room() const {
 
 std::string FrameRenderer::pose_problem(const DronePose &pose) const {
   return impl_->pose_problem(pose);
+}
+
+void FrameRenderer::render_truth(const DronePose &pose, std::vector<GtBox> &boxes) {
+  const std::string problem = impl_->pose_problem(pose);
+  if (!problem.empty())
+    throw PoseError(problem);
+  Impl &m = *impl_;
+  m.setup(pose);
+  m.trace();
+  m.shading = false;
+  m.shade(m.vis_count);
+  m.shading = true;
+  m.truth(pose, m.vis_count, boxes);
 }
 
 void FrameRenderer::render(const DronePose &pose, const FrameMotion &motion, uint64_t frame_index,

@@ -111,6 +111,31 @@ void test_oracle() {
   UT_CHECK(differ > 100);
 }
 
+// The oracle's truth-only render gives the full render's boxes, bit for bit.
+void test_truth_only_render() {
+  const sim::Room room = sim::room_load(std::string(SCOUT_ROOMS_DIR) + "/paper.json");
+  sim::FrameRenderer r(room);
+  const float poses[][3] = {
+      {1.0f, 2.9f, 0}, {0.8f, 0.8f, -135}, {5.5f, 4.5f, 45}, {3.3f, 1.2f, 95}};
+  size_t boxes = 0;
+  for (const auto &p : poses) {
+    sim::DronePose pose;
+    pose.x = p[0], pose.y = p[1], pose.yaw_deg = p[2];
+    sim::Frame full;
+    r.render(pose, sim::FrameMotion(), 3, full);
+    std::vector<sim::GtBox> truth;
+    r.render_truth(pose, truth);
+    UT_EQ(truth.size(), full.boxes.size());
+    for (size_t i = 0; i < truth.size() && i < full.boxes.size(); ++i) {
+      UT_EQ(truth[i].object, full.boxes[i].object);
+      UT_CHECK(truth[i].bbox == full.boxes[i].bbox && truth[i].visible == full.boxes[i].visible &&
+               truth[i].area_px == full.boxes[i].area_px);
+    }
+    boxes += truth.size();
+  }
+  UT_CHECK(boxes >= 6);
+}
+
 sim::FlightConfig oracle_flight(const char *policy, double duration_s, uint32_t seed) {
   sim::FlightConfig cfg;
   cfg.policy = policy;
@@ -163,9 +188,13 @@ void test_object_in_front() {
   UT_CHECK(mapped);
 }
 
-const ut_case_t kCases[] = {
-    UT_CASE(test_iou),    UT_CASE(test_scorer_matching),    UT_CASE(test_link_conversion),
-    UT_CASE(test_oracle), UT_CASE(test_paper_room_targets), UT_CASE(test_object_in_front)};
+const ut_case_t kCases[] = {UT_CASE(test_iou),
+                            UT_CASE(test_scorer_matching),
+                            UT_CASE(test_link_conversion),
+                            UT_CASE(test_oracle),
+                            UT_CASE(test_truth_only_render),
+                            UT_CASE(test_paper_room_targets),
+                            UT_CASE(test_object_in_front)};
 
 }  // namespace
 

@@ -78,6 +78,10 @@ class FrameRenderer {
   /// the floor / above the ceiling.
   void render(const DronePose &pose, const FrameMotion &motion, uint64_t frame_index, Frame &out,
               RenderStats *stats = nullptr);
+  /// The ground truth of the frame render() would give from `pose` (the same boxes, visible
+  /// fractions and distances, bit for bit) without its pixels: depth and object ids only, for
+  /// the oracle detector. Throws PoseError as render() does.
+  void render_truth(const DronePose &pose, std::vector<GtBox> &boxes);
   /// Checks that a pose can be rendered (the same checks as render()); "" when it can.
   std::string pose_problem(const DronePose &pose) const;
   const CameraModel &camera() const;
