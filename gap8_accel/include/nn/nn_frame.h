@@ -5,7 +5,7 @@
 /// written once per pixel or replicated over the input channels. In integers only (no floating
 /// point: it runs on the GAP8's fabric controller); for every input scale below 1 the bytes are
 /// exactly those of the double-precision formula `round((p / 127.5 - 1) / scale) + zero_point`
-/// that `scout-nn run` applies to a .pgm frame (the argument is in nn_frame.c).
+/// (the argument is in nn_frame.c). `scout-nn run` converts .pgm / .png frames with it too.
 #ifndef NN_FRAME_H
 #define NN_FRAME_H
 

@@ -2,10 +2,11 @@
 #include "nn_image.h"
 
 #include <errno.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "nn/nn_frame.h"
 
 static int ends_with(const char *s, const char *suffix) {
   size_t a = strlen(s), b = strlen(suffix);
@@ -278,20 +279,14 @@ int nn_image_load_input(const char *path, const nn_model_tensor_t *in, int8_t *d
     free(px);
     return -1;
   }
-  float scale;
-  memcpy(&scale, &in->scale_bits, sizeof scale);
+  // The conversion the GAP8 application does (nn_frame.h), so both see the same input bytes.
   int8_t lut[256];
-  for (int p = 0; p < 256; ++p) {
-    double real = p / 127.5 - 1.0;
-    double q = round(real / (double)scale) + in->zero_point;
-    lut[p] = (int8_t)(q < -128 ? -128 : q > 127 ? 127 : q);
+  if (nn_frame_lut(in, lut) != SCOUT_OK) {
+    snprintf(msg, ms, "the model's input is not int8 with a positive float32 scale");
+    free(px);
+    return -1;
   }
-  int32_t c = in->dims[3];
-  for (int32_t i = 0; i < w * h; ++i) {
-    for (int32_t k = 0; k < c; ++k) {
-      dst[(size_t)i * (size_t)c + (size_t)k] = lut[px[i]];
-    }
-  }
+  nn_frame_to_input(px, (size_t)w * (size_t)h, lut, in->dims[3], dst);
   free(px);
   return 0;
 }

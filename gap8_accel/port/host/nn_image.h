@@ -17,7 +17,8 @@ extern "C" {
 /// - .npy: an int8 array of exactly the input's shape (or without the leading 1), copied as is;
 /// - .pgm / .png: an 8-bit grayscale frame of the input's H x W, mapped to [-1, 1]
 ///   (real = p / 127.5 - 1, the TF OD API preprocessing), quantized with the input's scale and
-///   zero point, and replicated over the input's channels.
+///   zero point, and replicated over the input's channels: nn_frame.h, the conversion of the
+///   GAP8 application.
 /// Returns 0, or -1 with a message in `msg`.
 int nn_image_load_input(const char *path, const nn_model_tensor_t *input, int8_t *dst, char *msg,
                         size_t msg_size);
