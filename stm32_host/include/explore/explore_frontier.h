@@ -63,7 +63,7 @@ typedef struct explore_frontier_grid {
 } explore_frontier_grid_t;
 
 /// Scratch of one search (kept in the state: the stack budget is 512 B a step).
-typedef struct explore_frontier_search {
+typedef struct explore_frontier_search_state {
   uint32_t seen_bits[EXPLORE_FRONTIER_WORDS];
   uint8_t first[EXPLORE_FRONTIER_CELLS / 4];  ///< first move of the path to each cell, 2 bits
   uint16_t queue[EXPLORE_FRONTIER_QUEUE];
