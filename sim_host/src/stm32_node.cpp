@@ -70,8 +70,9 @@ void Stm32Node::on_link(const void *data, int size) {
   ++link_chunks_;
   link_bytes_ += m.data.size();
   // time_ms is when the last byte reaches the STM32, on the mission clock the steps run on:
-  // a chunk still on the wire waits for the first clock step at or after it.
-  if (m.time_ms > clock_ms_)
+  // a chunk still on the wire waits for the first clock step at or after it (before the first
+  // clock step there is no time to compare with: it is taken at once).
+  if (clock_ms_ >= 0 && m.time_ms > clock_ms_)
     in_flight_.push_back(std::move(m));
   else
     feed_link(m);
