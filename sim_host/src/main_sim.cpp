@@ -16,6 +16,7 @@
 
 #include "sim/bus.hpp"
 #include "sim/cmd_camera.hpp"
+#include "sim/cmd_replay.hpp"
 #include "sim/flight.hpp"
 #include "sim/render.hpp"
 #include "sim/report.hpp"
@@ -38,6 +39,8 @@ constexpr const char *kUsage =
     "                  [--runs N]\n"
     "                  [--jobs N] [--seed N] [--duration S] [--out DIR] [--no-progress]\n"
     "                  [MODEL OPTIONS] [DETECTOR OPTIONS] [--models M1,M2 [--model-ids 0,1]]\n"
+    "  scout-sim replay --frames DIR --model FILE.bin [--model-id N] [--threshold S]\n"
+    "                  [--out DIR] [--pictures]   (recorded frames through the GAP8 node)\n"
     "  scout-sim check-room FILE...\n"
     "  scout-sim help\n"
     "model options: [--tof-rate HZ] [--tof-latency MS] [--tof-rays N] [--drift]\n"
@@ -428,14 +431,9 @@ struct CommandSpec {
   int (*run)(int argc, char **argv, int first);
 };
 constexpr CommandSpec kCommands[] = {
-    {"run", main_run},
-    {"sweep", main_sweep},
-    {"check-room", main_check},
-    {"frame", sim::cmd_frame},
-    {"dataset", sim::cmd_dataset},
-    {"help", main_help},
-    {"--help", main_help},
-    {"-h", main_help},
+    {"run", main_run},         {"sweep", main_sweep},         {"check-room", main_check},
+    {"frame", sim::cmd_frame}, {"dataset", sim::cmd_dataset}, {"replay", sim::cmd_replay},
+    {"help", main_help},       {"--help", main_help},         {"-h", main_help},
 };
 
 int dispatch(int argc, char **argv) {

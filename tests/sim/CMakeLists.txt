@@ -113,6 +113,10 @@ if(DEFINED ssd050_bin)
                    -P ${here}/check_closed_loop.cmake)
   set_tests_properties(sim_closed_loop_cnn PROPERTIES TIMEOUT 600 LABELS "sim")
   add_dependencies(scout-sim sim_gap8_ssd050)
+  add_test(NAME sim_replay
+           COMMAND ${CMAKE_COMMAND} -DSIM=${sim} -DROOM=${rooms}/paper.json -DMODEL=${ssd050_bin}
+                   -DOUT=${out}/replay -P ${here}/check_replay.cmake)
+  set_tests_properties(sim_replay PROPERTIES TIMEOUT 300 LABELS "sim")
 endif()
 
 add_test(NAME sim_determinism
@@ -174,6 +178,11 @@ sim_expect_fail(cnn_model_size 1 "camera"
 sim_expect_fail(cnn_model_missing 1 "no-such.bin: cannot open the model file"
                 ${sim} run --detector cnn --model ${out}/no-such.bin --room ${rooms}/paper.json
                 --duration 2 --out ${out}/fail)
+sim_expect_fail(replay_args 2 "replay needs --frames DIR and --model FILE.bin"
+                ${sim} replay --frames ${here}/rooms)
+sim_expect_fail(replay_empty 1 "rooms: no .pgm or .png images in the frame folder"
+                ${sim} replay --frames ${here}/rooms --model ${SCOUT_ROOT}/models/ssd_tiny.bin
+                --out ${out}/fail)
 sim_expect_fail(oracle_params 1 "bad_oracle.json: bias must be a finite number"
                 ${sim} run --detector oracle --oracle ${here}/rooms/bad_oracle.json
                 --room ${rooms}/paper.json --duration 2 --out ${out}/fail)
