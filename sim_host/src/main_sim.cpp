@@ -60,82 +60,9 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// --name value / --flag parser with a fixed set of known options per command.
-class Args {
- public:
-  Args(int argc, char **argv, int first, const std::set<std::string> &with_value,
-       const std::set<std::string> &flags) {
-    for (int i = first; i < argc; ++i) {
-      std::string a = argv[i];
-      if (a.rfind("--", 0) != 0) {
-        positional_.push_back(a);
-        continue;
-      }
-      std::string val;
-      const size_t eq = a.find('=');
-      bool has_eq = eq != std::string::npos;
-      if (has_eq) {
-        val = a.substr(eq + 1);
-        a = a.substr(0, eq);
-      }
-      if (flags.count(a)) {
-        if (has_eq)
-          throw UsageError(a + " takes no value");
-        flags_.insert(a);
-      } else if (with_value.count(a)) {
-        if (!has_eq) {
-          if (i + 1 >= argc)
-            throw UsageError(a + " needs a value");
-          val = argv[++i];
-        }
-        values_[a] = val;
-      } else {
-        throw UsageError("unknown option " + a);
-      }
-    }
-  }
-  bool flag(const std::string &f) const { return flags_.count(f) != 0; }
-  std::string str(const std::string &k, const std::string &def) const {
-    auto it = values_.find(k);
-    return it == values_.end() ? def : it->second;
-  }
-  double num(const std::string &k, double def, double lo, double hi) const {
-    auto it = values_.find(k);
-    if (it == values_.end())
-      return def;
-    char *end = nullptr;
-    errno = 0;
-    const double v = std::strtod(it->second.c_str(), &end);
-    if (it->second.empty() || *end != '\0' || errno != 0 || !std::isfinite(v))
-      throw UsageError(k + ": \"" + it->second + "\" is not a number");
-    if (v < lo || v > hi) {
-      std::ostringstream s;
-      s << k << ": " << v << " is out of range [" << lo << ", " << hi << "]";
-      throw UsageError(s.str());
-    }
-    return v;
-  }
-  long integer(const std::string &k, long def, long lo, long hi) const {
-    auto it = values_.find(k);
-    if (it == values_.end())
-      return def;
-    char *end = nullptr;
-    errno = 0;
-    const long v = std::strtol(it->second.c_str(), &end, 10);
-    if (it->second.empty() || *end != '\0' || errno != 0)
-      throw UsageError(k + ": \"" + it->second + "\" is not an integer");
-    if (v < lo || v > hi)
-      throw UsageError(k + ": " + std::to_string(v) + " is out of range [" + std::to_string(lo) +
-                       ", " + std::to_string(hi) + "]");
-    return v;
-  }
-  const std::vector<std::string> &positional() const { return positional_; }
-
- private:
-  std::map<std::string, std::string> values_;
-  std::set<std::string> flags_;
-  std::vector<std::string> positional_;
-};
+// --name value / --flag parser with a fixed set of known options per command (the one the
+// camera commands use too).
+using Args = sim::CliArgs;
 
 std::vector<std::string> split(const std::string &s) {
   std::vector<std::string> out;
