@@ -18,7 +18,7 @@ file(READ ${OUT}/replay/replay.json j)
 string(JSON frames GET "${j}" frames)
 string(JSON annotated GET "${j}" annotated_frames)
 string(JSON boxes GET "${j}" boxes_total)
-string(JSON n GET "${j}" per_frame LENGTH)
+string(JSON n LENGTH "${j}" per_frame)
 if(NOT frames EQUAL 4 OR NOT annotated EQUAL 4 OR NOT n EQUAL 4 OR boxes LESS 1)
   message(FATAL_ERROR "replay.json: ${frames} frames, ${annotated} annotated, ${n} entries, "
                       "${boxes} boxes")
