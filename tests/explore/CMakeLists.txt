@@ -55,15 +55,16 @@ scout_add_fuzzer(fuzz_target_link SOURCES fuzz_target_link.c LIBS explore
 if(SCOUT_PLATFORM STREQUAL "host" AND TARGET scout-sim)
   add_test(NAME explore_corridor_sim
            COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:scout-sim>
-                   -DROOM=${SCOUT_ROOT}/rooms/corridor.json
-                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/corridor_sim
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/corridor_sim.cmake)
+                   -DROOM=${SCOUT_ROOT}/rooms/corridor.json -DPOLICIES=wall,spiral,frontier
+                   -DFLIGHTS=30 -DNAME=corridor -DOUT=${CMAKE_CURRENT_BINARY_DIR}/corridor_sim
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_sim.cmake)
   set_tests_properties(explore_corridor_sim PROPERTIES TIMEOUT 300 LABELS "sim;explore")
-  # The fifth policy's claim: >= 95 % of the paper room at 0.5 and 1.0 m/s, no collision.
+  # The fifth policy's claim: >= 95 % of the paper room (136 of 143 cells) at 0.5 and 1.0 m/s,
+  # no collision.
   add_test(NAME explore_frontier_sim
            COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:scout-sim>
-                   -DROOM=${SCOUT_ROOT}/rooms/paper.json
-                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/frontier_sim
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/frontier_sim.cmake)
+                   -DROOM=${SCOUT_ROOT}/rooms/paper.json -DPOLICIES=frontier -DFLIGHTS=10
+                   -DMIN_CELLS=136 -DNAME=frontier -DOUT=${CMAKE_CURRENT_BINARY_DIR}/frontier_sim
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_sim.cmake)
   set_tests_properties(explore_frontier_sim PROPERTIES TIMEOUT 300 LABELS "sim;explore")
 endif()

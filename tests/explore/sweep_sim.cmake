@@ -1,0 +1,38 @@
+# One small sweep (POLICIES, seeds 1..5, 0.5 and 1.0 m/s) in ROOM whose every flight must be
+# collision-free and, when MIN_CELLS is given, visit at least MIN_CELLS cells. FLIGHTS is the
+# number of flights the sweep must report; NAME labels the messages.
+file(REMOVE_RECURSE ${OUT})
+execute_process(COMMAND ${SIM} sweep --room ${ROOM} --policies ${POLICIES} --speeds 0.5,1.0
+                        --runs 5 --jobs 2 --seed 1 --no-progress --out ${OUT}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE so ERROR_VARIABLE se)
+message("${so}${se}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "scout-sim sweep failed with status ${rc}")
+endif()
+file(STRINGS ${OUT}/sweep.csv rows)
+list(LENGTH rows n)
+math(EXPR want "${FLIGHTS} + 1")
+if(NOT n EQUAL want)
+  message(FATAL_ERROR "sweep.csv has ${n} lines, expected a header and ${FLIGHTS} flights")
+endif()
+list(REMOVE_AT rows 0)
+set(bad "")
+foreach(row ${rows})
+  string(REPLACE "," ";" f "${row}")
+  list(GET f 0 policy)
+  list(GET f 1 speed)
+  list(GET f 3 seed)
+  list(GET f 5 cells)
+  list(GET f 6 total)
+  list(GET f 7 collisions)
+  list(GET f 8 clearance)
+  message("${policy} ${speed} m/s seed ${seed}: ${cells} / ${total} cells, ${collisions} "
+          "collisions, min clearance ${clearance} m")
+  if(NOT collisions EQUAL 0 OR (DEFINED MIN_CELLS AND cells LESS MIN_CELLS))
+    string(APPEND bad " ${policy}/${speed}/seed${seed}")
+  endif()
+endforeach()
+if(bad)
+  message(FATAL_ERROR "${NAME}: collisions or too few cells (< ${MIN_CELLS}):${bad}")
+endif()
+message("${NAME}: ${FLIGHTS} flights, no collision")
