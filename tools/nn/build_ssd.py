@@ -32,10 +32,13 @@ def make_divisible(v, divisor=8, min_value=None):
     return new_v
 
 
-def build_model(alpha, input_shape, num_classes, explicit_padding):
+def build_model(alpha, input_shape, num_classes, explicit_padding, batch_size=1, batch_norm=None):
+    """The detector graph. batch_size None gives a trainable graph, and batch_norm another
+    BatchNormalization class with the same weights (tools/train/train.py)."""
     import tensorflow as tf
     from tensorflow import keras
     L = keras.layers
+    BN = batch_norm or L.BatchNormalization
 
     def conv(x, filters, k, stride, name, act=True):
         pad = "same"
@@ -45,7 +48,7 @@ def build_model(alpha, input_shape, num_classes, explicit_padding):
             x = L.ZeroPadding2D(((p, k - 1 - p), (p, k - 1 - p)), name=name + "_pad")(x)
             pad = "valid"
         x = L.Conv2D(filters, k, strides=stride, padding=pad, use_bias=False, name=name)(x)
-        x = L.BatchNormalization(name=name + "_bn")(x)
+        x = BN(name=name + "_bn")(x)
         if act:
             x = L.ReLU(6.0, name=name + "_relu6")(x)
         return x
@@ -56,14 +59,14 @@ def build_model(alpha, input_shape, num_classes, explicit_padding):
             x = L.ZeroPadding2D(((1, 1), (1, 1)), name=name + "_pad")(x)
             pad = "valid"
         x = L.DepthwiseConv2D(3, strides=stride, padding=pad, use_bias=False, name=name)(x)
-        x = L.BatchNormalization(name=name + "_bn")(x)
+        x = BN(name=name + "_bn")(x)
         return L.ReLU(6.0, name=name + "_relu6")(x)
 
     def depth(d):
         # The OD API applies min_depth (16) to the backbone's layers too.
         return make_divisible(d * alpha, 8, MIN_DEPTH)
 
-    inp = keras.Input(shape=input_shape, batch_size=1, name="image")
+    inp = keras.Input(shape=input_shape, batch_size=batch_size, name="image")
     x = conv(inp, depth(32), 3, 2, "layer_1")
     # (expansion t, output channels c, repeats n, first stride s) as in MobileNetV2.
     spec = [(1, 16, 1, 1), (6, 24, 2, 2), (6, 32, 3, 2), (6, 64, 4, 2), (6, 96, 3, 1),
