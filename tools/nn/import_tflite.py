@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Import an int8 .tflite SSD detector into the scout model format (docs/model_format.md).
 
-  python3 tools/nn/import_tflite.py MODEL.tflite -o MODEL.bin [SSD flags]
+  python3 tools/nn/import_tflite.py MODEL.tflite -o MODEL.bin [--labels bottle,tin_can] [SSD flags]
 
 Supported ops: CONV_2D, DEPTHWISE_CONV_2D, ADD, PAD/PADV2, RESHAPE, CONCATENATION, LOGISTIC,
 QUANTIZE (int8 -> int8 inside the graph; float -> int8 at the input edge), DEQUANTIZE (at the
@@ -12,6 +12,9 @@ class scores [1, N, C+1] (raw or after LOGISTIC) and the anchors follow the SSD 
 All integer kernel parameters (per-channel Q31 multipliers and shifts, ADD parameters,
 activation clamps, LOGISTIC tables) are computed here exactly as TFLite's Prepare functions do.
 Needs numpy, tflite and flatbuffers (tools/nn/requirements-runtime.txt).
+
+The class names (--labels, in class order; by default bottle,tin_can for a model of 2 classes,
+the scout dataset's categories, else none) go into the model's label blob.
 """
 import argparse
 import math
@@ -508,6 +511,23 @@ class Importer:
             pads=(pt, pl, pb, pr), multipliers=mult, shifts=shift, name=self.tname(out_t)))
 
 
+DEFAULT_LABELS = ("bottle", "tin_can")
+
+
+def pick_labels(arg, num_classes):
+    """The class names for --labels ARG (None: the default), or None for a file without them."""
+    if arg is None:
+        return list(DEFAULT_LABELS) if num_classes == len(DEFAULT_LABELS) else None
+    if arg == "":
+        return None
+    names = arg.split(",")
+    try:
+        sm.encode_labels(names, num_classes)
+    except ValueError as e:
+        raise ImportError_("--labels: %s" % e)
+    return names
+
+
 def eval_ratio(r):
     if "/" in r:
         a, b = r.split("/")
@@ -530,11 +550,15 @@ def main(argv=None):
     g.add_argument("--grids", default="", help="feature-map grids, e.g. 15x20,8x10,4x5,2x3,1x2,1x1")
     g.add_argument("--no-reduce-lowest", action="store_true", help="6 boxes on the lowest layer too")
     g.add_argument("--box-output", type=int, default=None, help="index of the box output")
+    ap.add_argument("--labels", default=None,
+                    help="class names in class order, comma-separated, each 1..31 printable ASCII "
+                         "characters (default: bottle,tin_can for 2 classes, else none; '' for none)")
     a = ap.parse_args(argv)
     if not os.path.exists(a.model):
         sys.exit("import_tflite: %s: no such file" % a.model)
     try:
         model = Importer(a.model, a).run()
+        model.ssd["labels"] = pick_labels(a.labels, model.ssd["num_classes"])
         data = sm.serialize(model)
     except ImportError_ as e:
         sys.exit("import_tflite: %s: %s" % (a.model, e))
@@ -542,8 +566,9 @@ def main(argv=None):
         sys.exit("import_tflite: %s: cannot parse (%s: %s)" % (a.model, type(e).__name__, e))
     with open(a.output, "wb") as f:
         f.write(data)
-    print("import_tflite: %s -> %s: %d layers, %d tensors, %d bytes" %
-          (a.model, a.output, len(model.layers), len(model.tensors), len(data)))
+    print("import_tflite: %s -> %s: %d layers, %d tensors, %d bytes, labels %s" %
+          (a.model, a.output, len(model.layers), len(model.tensors), len(data),
+           ",".join(model.ssd["labels"]) if model.ssd["labels"] else "none"))
 
 
 if __name__ == "__main__":

@@ -3,6 +3,9 @@
 Mirrors gap8_accel/include/nn/nn_model.h: a 64-byte header, a tensor table (48 B records), a
 layer table (64 B records), an index pool of uint16 input ids, a 128-byte SSD config and a data
 area of 16-byte aligned blobs. Only numpy and the standard library are needed.
+
+Class names: `Model.ssd["labels"]` (a list of num_classes names, optional) becomes the label
+blob; `read_labels` / `label_names` read it back and `with_labels` adds one to an image.
 """
 import struct
 import zlib
@@ -13,6 +16,7 @@ MAGIC = 0x4E4E4353  # "SCNN"
 VERSION = 1
 HEADER_BYTES, TENSOR_BYTES, LAYER_BYTES, SSD_BYTES = 64, 48, 64, 128
 NO_TENSOR = 0xFFFF
+MAX_LABEL_BYTES = 31  # NN_MAX_LABEL_BYTES
 
 OPS = {"CONV_2D": 1, "DEPTHWISE_CONV_2D": 2, "ADD": 3, "PAD": 4, "RESHAPE": 5,
        "CONCATENATION": 6, "LOGISTIC": 7, "QUANTIZE": 8}
@@ -27,6 +31,9 @@ _HEADER = struct.Struct("<IHHII6H6I3I")
 _SSD = struct.Struct("<6HBBBBII4iiiiii2i8i8B8B3I")
 assert _TENSOR.size == TENSOR_BYTES and _LAYER.size == LAYER_BYTES
 assert _HEADER.size == HEADER_BYTES and _SSD.size == SSD_BYTES
+# Offset of labels_off, labels_size, reserved in the SSD config (the last 12 bytes, nn_model.h).
+SSD_LABELS_FIELD = 116
+assert _SSD.size == SSD_LABELS_FIELD + 12
 
 
 def f32_bits(x):
@@ -147,11 +154,30 @@ def _layer_record(l, data):
                        0, 0, 0, 0, 0)
 
 
+def encode_labels(names, num_classes):
+    """The label blob of `names`: each 1..31 printable ASCII bytes + NUL; ValueError if not."""
+    names = list(names)
+    if len(names) != num_classes:
+        raise ValueError("%d labels for %d classes" % (len(names), num_classes))
+    blob = bytearray()
+    for k, n in enumerate(names):
+        if not isinstance(n, str) or not all(" " <= ch <= "~" for ch in n):
+            raise ValueError("label %d (%r) must be printable ASCII" % (k, n))
+        if not 1 <= len(n) <= MAX_LABEL_BYTES:
+            raise ValueError("label %d (%r) must have 1..%d bytes" % (k, n, MAX_LABEL_BYTES))
+        blob += n.encode("ascii") + b"\0"
+    return bytes(blob)
+
+
 def _ssd_record(s, data):
     aoff = 0
     if s.get("anchors") is not None:
         a = np.asarray([[q16(v) for v in row] for row in s["anchors"]], dtype="<i4")
         aoff = data.put(a.tobytes(), 4)
+    loff = lsize = 0
+    if s.get("labels"):
+        blob = encode_labels(s["labels"], s["num_classes"])
+        loff, lsize = data.put(blob), len(blob)
     aspects = [q16(a) for a in s["aspects"]] + [0] * (8 - len(s["aspects"]))
     gh = [g[0] for g in s["grids"]] + [0] * (8 - len(s["grids"]))
     gw = [g[1] for g in s["grids"]] + [0] * (8 - len(s["grids"]))
@@ -160,7 +186,7 @@ def _ssd_record(s, data):
                      int(s["scores_are_logits"]), s["class_offset"], 0, s["num_anchors"], aoff,
                      *[q16(v) for v in s["scales"]], q16(s["score_threshold"]),
                      q16(s["iou_threshold"]), q16(s["min_scale"]), q16(s["max_scale"]),
-                     q16(s["interpolated"]), q16(1.0), q16(1.0), *aspects, *gh, *gw, 0, 0, 0)
+                     q16(s["interpolated"]), q16(1.0), q16(1.0), *aspects, *gh, *gw, loff, lsize, 0)
 
 
 def serialize(m):
@@ -173,7 +199,7 @@ def serialize(m):
     ssd_off = index_off + ((2 * len(index) + 3) // 4) * 4
     data_off = ssd_off + SSD_BYTES
     data = _Data(data_off)
-    # The data section in this order: tensors' data and scales, layers' tables, anchors.
+    # The data section in this order: tensors' data and scales, layers' tables, anchors, labels.
     trecs = [_tensor_record(t, data) for t in m.tensors]
     lrecs = [_layer_record(l, data) for l in m.layers]
     ssd = _ssd_record(m.ssd, data)
@@ -231,3 +257,61 @@ def read_layers(buf):
         out.append({"op": OP_NAMES.get(f[0], "?"), "inputs": list(idx[f[3]:f[3] + f[2]]),
                     "output": f[4], "weights": f[5], "bias": f[6]})
     return out
+
+
+_SSD_KEYS = ["num_classes", "max_detections", "image_h", "image_w", "num_layers", "num_aspects",
+             "reduce_lowest", "scores_are_logits", "class_offset", "reserved0", "num_anchors",
+             "anchors_off"]
+
+
+def read_ssd(buf):
+    """The SSD config's scalar fields (Q16 fields left out), labels_off and labels_size."""
+    h = read_header(buf)
+    f = _SSD.unpack_from(buf, h["ssd_off"])
+    d = dict(zip(_SSD_KEYS, f))
+    d["labels_off"], d["labels_size"], d["reserved"] = f[-3:]
+    return d
+
+
+def read_labels(buf):
+    """The class names stored in the image, or None without a label blob. A blob that breaks
+    the format's rules (docs/model_format.md) raises ValueError, as the C loader rejects it."""
+    s = read_ssd(buf)
+    off, size = s["labels_off"], s["labels_size"]
+    if off == 0 and size == 0:
+        return None
+    h = read_header(buf)
+    if off < h["data_off"] or off + size > h["data_off"] + h["data_size"] or size == 0:
+        raise ValueError("labels outside the data area")
+    raw = bytes(buf[off:off + size])
+    if not raw.endswith(b"\0"):
+        raise ValueError("the last label is not NUL-terminated")
+    names = [n.decode("ascii", errors="replace") for n in raw[:-1].split(b"\0")]
+    encode_labels(names, s["num_classes"])  # same rules as the writer
+    return names
+
+
+def label_names(buf):
+    """The class names, class_1, class_2 ... for an image without labels (as nn_model_label)."""
+    names = read_labels(buf)
+    return names if names is not None else ["class_%d" % (k + 1) for k in range(read_ssd(buf)["num_classes"])]
+
+
+def with_labels(buf, names):
+    """A copy of image `buf` (data area at its end, as serialize writes it, no labels yet) with
+    the label blob of `names` appended to the data area; sizes and CRC fixed."""
+    h = read_header(buf)
+    s = read_ssd(buf)
+    if h["data_off"] + h["data_size"] != len(buf) or s["labels_off"] or s["labels_size"]:
+        raise ValueError("with_labels needs an image without labels whose data area ends the file")
+    blob = encode_labels(names, s["num_classes"])
+    b = bytearray(buf)
+    while len(b) % 16:
+        b.append(0)
+    off = len(b)
+    b += blob
+    _pad4(b)
+    struct.pack_into("<I", b, 8, len(b))
+    struct.pack_into("<I", b, 48, len(b) - h["data_off"])
+    struct.pack_into("<II", b, h["ssd_off"] + SSD_LABELS_FIELD, off, len(blob))
+    return fix_crc(b)

@@ -4,9 +4,9 @@
 /// A model is one little-endian byte image: a 64-byte header, a tensor table, a layer table, an
 /// index pool (layer input ids), the SSD post-processing config, and a data area holding the
 /// weights, biases, per-channel requantization pairs, float scales, LOGISTIC tables and,
-/// optionally, the anchors. Records have fixed sizes and natural alignment, so the loader works
-/// in place (no copy, no heap): the model keeps pointers into the caller's buffer, which must
-/// stay alive, unchanged and 4-byte aligned while the model is used.
+/// optionally, the anchors and the class names (label blob). Records have fixed sizes and natural
+/// alignment, so the loader works in place (no copy, no heap): the model keeps pointers into the
+/// caller's buffer, which must stay alive, unchanged and 4-byte aligned while the model is used.
 ///
 /// The loader checks everything the engine later relies on (sizes, offsets, alignment, shapes,
 /// op parameters, quantization parameters, tensor ids, the CRC32) and reads nothing outside the
@@ -42,6 +42,8 @@ extern "C" {
 #define NN_MAX_SSD_ASPECTS 8u
 #define NN_MAX_SSD_LAYERS 8u
 #define NN_MAX_SSD_CLASSES 16u
+/// Longest class name in the label blob, in bytes without its NUL.
+#define NN_MAX_LABEL_BYTES 31u
 
 /// Layer operators (values are format constants, never renumber).
 typedef enum nn_op {
@@ -156,7 +158,10 @@ typedef struct nn_model_ssd {
   int32_t aspects_q16[NN_MAX_SSD_ASPECTS];  ///< aspect ratios, > 0 (unused 0)
   uint8_t grid_h[NN_MAX_SSD_LAYERS];        ///< feature-map rows per layer, 1 .. 255 (unused 0)
   uint8_t grid_w[NN_MAX_SSD_LAYERS];        ///< feature-map columns per layer
-  uint32_t reserved[3];                     ///< 0
+  uint32_t labels_off;   ///< file offset of the label blob in the data area, 0 = no labels
+  uint32_t labels_size;  ///< its bytes (0 = no labels): num_classes names, each 1 .. 31
+                         ///< printable ASCII bytes (0x20 .. 0x7E) + NUL, nothing after the last
+  uint32_t reserved;     ///< 0
 } nn_model_ssd_t;
 
 /// A loaded (validated) model: views into the caller's buffer.
@@ -168,6 +173,7 @@ typedef struct nn_model {
   const nn_model_layer_t *layers;    ///< header->num_layers records
   const uint16_t *index;             ///< header->num_index input ids
   const nn_model_ssd_t *ssd;
+  const char *labels;  ///< the label blob (ssd->num_classes NUL-terminated names), NULL = none
 } nn_model_t;
 
 /// Validates `size` bytes at `data` and fills `model`. On failure returns a negative status and
@@ -193,6 +199,11 @@ uint32_t nn_model_tensor_bytes(const nn_model_tensor_t *t);
 
 /// Inputs of a layer: the i-th input tensor id (i < num_inputs).
 uint16_t nn_model_layer_input(const nn_model_t *model, const nn_model_layer_t *layer, uint32_t i);
+
+/// Name of class `class_id` (0-based, background excluded, as nn_ssd_detection_t.class_id):
+/// the model's label ("bottle"), "class_<class_id + 1>" when the file has no labels, "?" for a
+/// class_id outside 0 .. num_classes - 1. Never NULL; points into the model or a constant.
+const char *nn_model_label(const nn_model_t *model, int32_t class_id);
 
 /// Pointer to the bytes of constant tensor `id`, or NULL for an activation / NN_NO_TENSOR.
 const void *nn_model_const_data(const nn_model_t *model, uint16_t id);

@@ -24,8 +24,9 @@ static void usage(FILE *f) {
       "                [--no-gray] [--no-fuse]\n"
       "       scout-nn bench MODEL.bin [--threads N] [--iters N] [--kernels ref|auto]\n"
       "                [--path reference|tiled] [--gray] [--no-fuse] [--json]\n"
-      "  info  per-layer shapes, parameters, MACs, totals and the GAP8 memory plan\n"
-      "  run   one inference: DIR/boxes.npy, DIR/scores.npy, DIR/detections.json\n"
+      "  info  per-layer shapes, parameters, MACs, totals, class names and the GAP8 memory plan\n"
+      "  run   one inference: DIR/boxes.npy, DIR/scores.npy, DIR/detections.json (class,\n"
+      "        label, score, anchor, box_px, box, COCO bbox [x, y, w, h] in pixels)\n"
       "        (--dump-all also writes DIR/layers/layer_NNN.npy, every layer's output)\n"
       "  bench latency after two warm-ups (median, min, max), GMAC/s, per-layer profile\n"
       "  --threads N: the cluster's cores (host threads); the reference path splits each\n"
@@ -112,6 +113,37 @@ static void print_shape(FILE *f, const nn_model_tensor_t *t, int json) {
     fprintf(f, json ? "%s%d" : "%s%d", d ? (json ? ", " : "x") : "", t->dims[d]);
   }
   fputs(json ? "]" : "", f);
+}
+
+// A JSON string: labels are printable ASCII (checked by the loader), so only " and \ need
+// escaping.
+static void print_json_str(FILE *f, const char *s) {
+  fputc('"', f);
+  for (; *s != '\0'; ++s) {
+    if (*s == '"' || *s == '\\') {
+      fputc('\\', f);
+    }
+    fputc(*s, f);
+  }
+  fputc('"', f);
+}
+
+// The class names: a JSON list with labels_in_file, or one text line.
+static void print_labels(FILE *f, const nn_model_t *m, int json) {
+  fputs(json ? "  \"labels\": [" : "labels: ", f);
+  for (int32_t k = 0; k < (int32_t)m->ssd->num_classes; ++k) {
+    fputs(k ? ", " : "", f);
+    if (json) {
+      print_json_str(f, nn_model_label(m, k));
+    } else {
+      fputs(nn_model_label(m, k), f);
+    }
+  }
+  if (json) {
+    fprintf(f, "],\n  \"labels_in_file\": %s", m->labels != NULL ? "true" : "false");
+  } else {
+    fputs(m->labels != NULL ? "\n" : " (no labels in the file)\n", f);
+  }
 }
 
 static const char *region_name(uint8_t r) {
@@ -407,12 +439,14 @@ static void info_totals_json(const info_ctx_t *x, size_t arena) {
           "  \"anchors\": %u,\n  \"classes\": %u,\n  \"params\": %llu,\n  \"macs\": %llu,\n"
           "  \"l2_budget_bytes\": %u,\n  \"l1_budget_bytes\": %u,\n  \"l2_peak_bytes\": %u,\n"
           "  \"l3_peak_bytes\": %u,\n  \"l3_tensors\": %u,\n  \"l1_peak_bytes\": %u,\n"
-          "  \"l3_traffic_bytes\": %llu,\n  \"total_tiles\": %u,\n  \"arena_bytes\": %zu\n}\n",
+          "  \"l3_traffic_bytes\": %llu,\n  \"total_tiles\": %u,\n  \"arena_bytes\": %zu,\n",
           m->header->num_layers, m->header->num_tensors, in->dims[0], in->dims[1], in->dims[2],
           in->dims[3], m->ssd->num_anchors, m->ssd->num_classes, (unsigned long long)x->params,
           (unsigned long long)x->macs, p->l2_budget, p->l1_budget, p->l2_peak_bytes,
           p->l3_peak_bytes, p->l3_tensors, p->l1_peak_bytes,
           (unsigned long long)p->l3_traffic_bytes, p->total_tiles, arena);
+  print_labels(x->o, m, 1);
+  fputs("\n}\n", x->o);
 }
 
 static void info_totals_text(const info_ctx_t *x, size_t arena) {
@@ -429,6 +463,7 @@ static void info_totals_text(const info_ctx_t *x, size_t arena) {
           "l1_peak_bytes %u (budget %u), l3_traffic_bytes %llu, tiles %u, host arena %zu bytes\n",
           p->l2_peak_bytes, p->l2_budget, p->l3_peak_bytes, p->l3_tensors, p->l1_peak_bytes,
           p->l1_budget, (unsigned long long)p->l3_traffic_bytes, p->total_tiles, arena);
+  print_labels(x->o, m, 0);
 }
 
 static int cmd_info(int argc, char **argv) {
@@ -586,6 +621,26 @@ static int run_write_tensor(const run_ctx_t *x, const char *file, uint32_t tenso
   return nn_image_write_npy(p, nn_engine_tensor(&x->e, tensor), t->dims, t->rank);
 }
 
+static int32_t clamp_px(int32_t v, int32_t hi) {
+  return v < 0 ? 0 : v > hi ? hi : v;
+}
+
+// One entry of detections.json: the engine's fields, the class name and the COCO box.
+static void run_write_detection(FILE *f, const nn_model_t *m, const nn_ssd_detection_t *q) {
+  // COCO [x, y, w, h] from {ymin, xmin, ymax, xmax}, clipped to the image (the pixel box is not).
+  const int32_t ih = m->ssd->image_h, iw = m->ssd->image_w;
+  const int32_t y0 = clamp_px(q->box_px[0], ih), x0 = clamp_px(q->box_px[1], iw);
+  const int32_t y1 = clamp_px(q->box_px[2], ih), x1 = clamp_px(q->box_px[3], iw);
+  fprintf(f, "\n    {\"class\": %d, \"label\": ", q->class_id);
+  print_json_str(f, nn_model_label(m, q->class_id));
+  fprintf(f,
+          ", \"score\": %.5f, \"anchor\": %d, \"box_px\": [%d, %d, %d, %d], "
+          "\"box\": [%.5f, %.5f, %.5f, %.5f], \"bbox\": [%d, %d, %d, %d]}",
+          q->score_q16 / 65536.0, q->anchor, q->box_px[0], q->box_px[1], q->box_px[2], q->box_px[3],
+          q->box_q16[0] / 65536.0, q->box_q16[1] / 65536.0, q->box_q16[2] / 65536.0,
+          q->box_q16[3] / 65536.0, x0, y0, x1 > x0 ? x1 - x0 : 0, y1 > y0 ? y1 - y0 : 0);
+}
+
 static int run_write_detections(const run_ctx_t *x) {
   char p[4096];
   snprintf(p, sizeof p, "%s/detections.json", x->cli->out);
@@ -597,14 +652,8 @@ static int run_write_detections(const run_ctx_t *x) {
   fprintf(f, "{\n  \"image_h\": %u,\n  \"image_w\": %u,\n  \"count\": %d,\n  \"detections\": [",
           x->L.model.ssd->image_h, x->L.model.ssd->image_w, x->count);
   for (int32_t k = 0; k < x->count; ++k) {
-    const nn_ssd_detection_t *q = &x->det[k];
-    fprintf(
-        f,
-        "%s\n    {\"class\": %d, \"score\": %.5f, \"anchor\": %d, \"box_px\": [%d, %d, %d, %d], "
-        "\"box\": [%.5f, %.5f, %.5f, %.5f]}",
-        k ? "," : "", q->class_id, q->score_q16 / 65536.0, q->anchor, q->box_px[0], q->box_px[1],
-        q->box_px[2], q->box_px[3], q->box_q16[0] / 65536.0, q->box_q16[1] / 65536.0,
-        q->box_q16[2] / 65536.0, q->box_q16[3] / 65536.0);
+    fputs(k ? "," : "", f);
+    run_write_detection(f, &x->L.model, &x->det[k]);
   }
   fprintf(f, "\n  ]\n}\n");
   fclose(f);

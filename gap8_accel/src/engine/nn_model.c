@@ -43,6 +43,27 @@ uint16_t nn_model_layer_input(const nn_model_t *model, const nn_model_layer_t *l
   return model->index[layer->input_index + i];
 }
 
+const char *nn_model_label(const nn_model_t *model, int32_t class_id) {
+  // Names for files without labels: constants, so the result outlives any buffer (no heap).
+  static const char *const unnamed[NN_MAX_SSD_CLASSES] = {
+      "class_1",  "class_2",  "class_3",  "class_4",  "class_5",  "class_6",
+      "class_7",  "class_8",  "class_9",  "class_10", "class_11", "class_12",
+      "class_13", "class_14", "class_15", "class_16"};
+  if (model == NULL || model->ssd == NULL || class_id < 0 ||
+      class_id >= (int32_t)model->ssd->num_classes) {
+    return "?";
+  }
+  if (model->labels == NULL) {
+    return unnamed[class_id];
+  }
+  // The loader checked the blob: exactly num_classes NUL-terminated names.
+  const char *p = model->labels;
+  for (int32_t k = 0; k < class_id; ++k) {
+    p += strlen(p) + 1u;
+  }
+  return p;
+}
+
 const void *nn_model_const_data(const nn_model_t *model, uint16_t id) {
   if (id == NN_NO_TENSOR || model->tensors[id].kind != NN_TENSOR_CONSTANT) {
     return NULL;

@@ -2,6 +2,7 @@
 // execution order (shared fields, then one check per op from op_checks[], as TFLite Micro's
 // per-op Prepare) and the SSD post-processing config. Nothing is trusted before it is checked:
 // every offset is bounded before it is read, so the fuzzer may feed anything.
+#include <stddef.h>
 #include <string.h>
 
 #include "nn/nn_model.h"
@@ -11,6 +12,9 @@ _Static_assert(sizeof(nn_model_header_t) == NN_MODEL_HEADER_BYTES, "header layou
 _Static_assert(sizeof(nn_model_tensor_t) == NN_MODEL_TENSOR_BYTES, "tensor layout");
 _Static_assert(sizeof(nn_model_layer_t) == NN_MODEL_LAYER_BYTES, "layer layout");
 _Static_assert(sizeof(nn_model_ssd_t) == NN_MODEL_SSD_BYTES, "ssd layout");
+_Static_assert(offsetof(nn_model_ssd_t, labels_off) == 116, "ssd layout: labels_off");
+_Static_assert(offsetof(nn_model_ssd_t, labels_size) == 120, "ssd layout: labels_size");
+_Static_assert(offsetof(nn_model_ssd_t, reserved) == 124, "ssd layout: reserved");
 
 typedef struct check {
   const uint8_t *base;
@@ -869,12 +873,61 @@ static scout_status_t check_ssd_coder(check_t *c) {
   if (s->iou_threshold_q16 <= 0 || s->iou_threshold_q16 > 65536) {
     return fail(c, SCOUT_ERR_FORMAT, "ssd: IoU threshold outside (0, 1]", NO_NUMS);
   }
-  for (uint32_t k = 0; k < 3; ++k) {
-    if (s->reserved[k] != 0) {
-      return fail(c, SCOUT_ERR_FORMAT, "ssd: reserved fields not zero", NO_NUMS);
-    }
+  if (s->reserved != 0) {
+    return fail(c, SCOUT_ERR_FORMAT, "ssd: reserved fields not zero", NO_NUMS);
   }
   return SCOUT_OK;
+}
+
+// The `n` bytes of the label blob: exactly `classes` names, each 1..31 printable ASCII bytes
+// and a NUL, nothing after the last one (so nn_model_label can walk it with strlen).
+static scout_status_t check_label_names(check_t *c, const uint8_t *p, uint32_t n,
+                                        uint32_t classes) {
+  uint32_t k = 0;    // names completed so far
+  uint32_t len = 0;  // bytes of the current name
+  for (uint32_t i = 0; i < n; ++i) {
+    if (p[i] == 0) {
+      if (len == 0) {
+        return fail(c, SCOUT_ERR_FORMAT, "ssd: label % is empty", NUMS(k));
+      }
+      ++k;
+      len = 0;
+    } else if (p[i] < 0x20u || p[i] > 0x7Eu) {
+      return fail(c, SCOUT_ERR_FORMAT,
+                  "ssd: label % has the non-printable byte % (printable ASCII only)",
+                  NUMS(k, p[i]));
+    } else if (++len > NN_MAX_LABEL_BYTES) {
+      return fail(c, SCOUT_ERR_FORMAT, "ssd: label % is longer than 31 bytes", NUMS(k));
+    }
+  }
+  if (len != 0) {
+    return fail(c, SCOUT_ERR_FORMAT, "ssd: label % is not NUL-terminated", NUMS(k));
+  }
+  if (k != classes) {
+    return fail(c, SCOUT_ERR_FORMAT, "ssd: % labels for % classes", NUMS(k, classes));
+  }
+  return SCOUT_OK;
+}
+
+// Optional class names: both fields 0 (none), or a label blob inside the data area.
+static scout_status_t check_ssd_labels(check_t *c) {
+  const nn_model_ssd_t *s = ssd_config(c);
+  if (s->labels_off == 0 && s->labels_size == 0) {
+    return SCOUT_OK;
+  }
+  if (s->labels_off == 0 || s->labels_size == 0) {
+    return fail(c, SCOUT_ERR_FORMAT, "ssd: label offset and size must both be 0 or both be set",
+                NO_NUMS);
+  }
+  if (!in_data(c, s->labels_off, s->labels_size, 1)) {
+    return fail(c, SCOUT_ERR_FORMAT, "ssd: labels (% bytes at %) outside the data area",
+                NUMS(s->labels_size, s->labels_off));
+  }
+  if (s->labels_size > NN_MAX_SSD_CLASSES * (NN_MAX_LABEL_BYTES + 1u)) {
+    return fail(c, SCOUT_ERR_FORMAT, "ssd: label blob of % bytes (at most 512)",
+                NUMS(s->labels_size));
+  }
+  return check_label_names(c, c->base + s->labels_off, s->labels_size, s->num_classes);
 }
 
 // Stored anchors: num_anchors x {yc, xc, h, w} with positive sizes.
@@ -943,7 +996,7 @@ static scout_status_t check_ssd_grids(check_t *c) {
 static scout_status_t check_ssd(check_t *c) {
   scout_status_t st;
   if ((st = check_ssd_classes(c)) != SCOUT_OK || (st = check_ssd_outputs(c)) != SCOUT_OK ||
-      (st = check_ssd_coder(c)) != SCOUT_OK) {
+      (st = check_ssd_coder(c)) != SCOUT_OK || (st = check_ssd_labels(c)) != SCOUT_OK) {
     return st;
   }
   if (ssd_config(c)->anchors_off != 0) {
@@ -1008,5 +1061,7 @@ scout_status_t nn_model_load(nn_model_t *model, const void *data, size_t size, c
   model->layers = c.l;
   model->index = c.index;
   model->ssd = ssd_config(&c);
+  model->labels =
+      model->ssd->labels_off != 0 ? (const char *)(c.base + model->ssd->labels_off) : NULL;
   return SCOUT_OK;
 }

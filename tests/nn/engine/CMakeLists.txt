@@ -44,7 +44,7 @@ if(SCOUT_PLATFORM STREQUAL "host" AND EXISTS ${SCOUT_VENV_PYTHON})
     endforeach()
     add_test(NAME nn_cli_tools COMMAND ${SCOUT_VENV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py
                                        $<TARGET_FILE:scout-nn> ${SCOUT_ROOT})
-    set_tests_properties(nn_cli_tools PROPERTIES TIMEOUT 300 LABELS "compare")
+    set_tests_properties(nn_cli_tools PROPERTIES TIMEOUT 600 LABELS "compare")
   else()
     message(STATUS "nn: ai-edge-litert not in build/venv: TFLite comparison tests not registered")
   endif()

@@ -1,5 +1,6 @@
-// Model loader: the committed tiny SSD loads; every class of malformed field is rejected with
-// its status and a message that names it; nothing outside the buffer is read (ASan on host).
+// Model loader: the committed tiny SSD loads (with its labels, and without them); every class of
+// malformed field, label blobs included, is rejected with its status and a message that names
+// it; nothing outside the buffer is read (ASan on host).
 #include <string.h>
 
 #include "nn/nn_model.h"
@@ -355,12 +356,123 @@ static void test_rejects_bad_ssd_config(void) {
   expect(SCOUT_ERR_FORMAT, "anchors outside");
 }
 
+// (strlen + memcmp: the RV32 bare-metal libc has no strcmp.)
+static int streq(const char *a, const char *b) {
+  if (strlen(a) == strlen(b) && memcmp(a, b, strlen(a)) == 0) {
+    return 1;
+  }
+  ut_print("    got \"");
+  ut_print(a);
+  ut_print("\", expected \"");
+  ut_print(b);
+  ut_print("\"\n");
+  return 0;
+}
+
+static void test_labels(void) {
+  reset();
+  nn_model_t m;
+  UT_EQ(nn_model_load(&m, buf, size, msg, sizeof(msg)), SCOUT_OK);
+  UT_CHECK(m.labels != NULL);
+  UT_CHECK(streq(nn_model_label(&m, 0), "bottle"));
+  UT_CHECK(streq(nn_model_label(&m, 1), "tin_can"));
+  UT_CHECK(streq(nn_model_label(&m, 2), "?"));
+  UT_CHECK(streq(nn_model_label(&m, -1), "?"));
+  // Without a label blob (every file written before labels existed): class_1, class_2.
+  ssd()->labels_off = 0;
+  ssd()->labels_size = 0;
+  fix_crc();
+  UT_EQ(nn_model_load(&m, buf, size, msg, sizeof(msg)), SCOUT_OK);
+  UT_CHECK(m.labels == NULL);
+  UT_CHECK(streq(nn_model_label(&m, 0), "class_1"));
+  UT_CHECK(streq(nn_model_label(&m, 1), "class_2"));
+  UT_CHECK(streq(nn_model_label(&m, 2), "?"));
+  // A failed load leaves a model without an SSD config: still a name, never NULL.
+  hdr()->magic = 0;
+  UT_EQ(nn_model_load(&m, buf, size, msg, sizeof(msg)), SCOUT_ERR_FORMAT);
+  UT_CHECK(streq(nn_model_label(&m, 0), "?"));
+  UT_CHECK(streq(nn_model_label(NULL, 0), "?"));
+}
+
+// The tiny model with its label blob replaced by the `n` bytes at `blob` (the file grows or
+// shrinks: the blob ends the data area).
+static void set_label_blob(const char *blob, uint32_t n) {
+  reset();
+  uint32_t off = ssd()->labels_off;
+  uint32_t end = (off + n + 3u) & ~3u;
+  memcpy(buf + off, blob, n);
+  memset(buf + off + n, 0, end - (off + n));
+  size = end;
+  hdr()->total_size = end;
+  hdr()->data_size = end - hdr()->data_off;
+  ssd()->labels_size = n;
+  fix_crc();
+}
+
+#define LABELS(lit) set_label_blob(lit, (uint32_t)sizeof(lit) - 1u)
+
+static void test_accepts_label_limits(void) {
+  // 31 bytes with spaces and punctuation; then a one-byte name.
+  LABELS("a tin can, 31 bytes: ~!\"#$%&'()\0x\0");
+  nn_model_t m;
+  UT_EQ(nn_model_load(&m, buf, size, msg, sizeof(msg)), SCOUT_OK);
+  UT_EQ(strlen(nn_model_label(&m, 0)), 31u);
+  UT_CHECK(streq(nn_model_label(&m, 1), "x"));
+}
+
+static void test_rejects_bad_labels(void) {
+  reset();
+  ssd()->labels_off = (uint32_t)size;
+  fix_crc();
+  expect(SCOUT_ERR_FORMAT, "ssd: labels (15 bytes at 450096) outside the data area");
+  reset();
+  ssd()->labels_off = hdr()->data_off - 4u;  // in the SSD record, before the data area
+  fix_crc();
+  expect(SCOUT_ERR_FORMAT, "outside the data area");
+  reset();
+  ssd()->labels_size = 0;
+  fix_crc();
+  expect(SCOUT_ERR_FORMAT, "ssd: label offset and size must both be 0 or both be set");
+  reset();
+  ssd()->labels_off = hdr()->data_off;
+  ssd()->labels_size = 600;
+  fix_crc();
+  expect(SCOUT_ERR_FORMAT, "ssd: label blob of 600 bytes (at most 512)");
+  reset();
+  ssd()->reserved = 1;
+  fix_crc();
+  expect(SCOUT_ERR_FORMAT, "ssd: reserved fields not zero");
+  LABELS("bottle\0tin_can");  // missing NUL
+  expect(SCOUT_ERR_FORMAT, "ssd: label 1 is not NUL-terminated");
+  LABELS("bottle\0");  // one name for two classes
+  expect(SCOUT_ERR_FORMAT, "ssd: 1 labels for 2 classes");
+  LABELS("bottle\0tin\0can\0");
+  expect(SCOUT_ERR_FORMAT, "ssd: 3 labels for 2 classes");
+  LABELS("bottle\0tin_can\0\0");  // a NUL after the last name
+  expect(SCOUT_ERR_FORMAT, "ssd: label 2 is empty");
+  LABELS("\0tin_can\0");
+  expect(SCOUT_ERR_FORMAT, "ssd: label 0 is empty");
+  LABELS("bottle\0tin\tcan\0");
+  expect(SCOUT_ERR_FORMAT, "ssd: label 1 has the non-printable byte 9 (printable ASCII only)");
+  LABELS("bott\xc3\xa9\0tin_can\0");  // UTF-8 is not accepted
+  expect(SCOUT_ERR_FORMAT, "ssd: label 0 has the non-printable byte 195");
+  LABELS("bottle\0abcdefghijklmnopqrstuvwxyz012345\0");  // 32 bytes
+  expect(SCOUT_ERR_FORMAT, "ssd: label 1 is longer than 31 bytes");
+}
+
 int main(void) {
   static const ut_case_t cases[] = {
-      UT_CASE(test_loads_the_tiny_model),  UT_CASE(test_crc32_known_value),
-      UT_CASE(test_rejects_bad_buffers),   UT_CASE(test_rejects_bad_header),
-      UT_CASE(test_rejects_bad_tensors),   UT_CASE(test_rejects_bad_layers),
-      UT_CASE(test_rejects_bad_op_params), UT_CASE(test_rejects_bad_ssd_config),
+      UT_CASE(test_loads_the_tiny_model),
+      UT_CASE(test_crc32_known_value),
+      UT_CASE(test_rejects_bad_buffers),
+      UT_CASE(test_rejects_bad_header),
+      UT_CASE(test_rejects_bad_tensors),
+      UT_CASE(test_rejects_bad_layers),
+      UT_CASE(test_rejects_bad_op_params),
+      UT_CASE(test_rejects_bad_ssd_config),
+      UT_CASE(test_labels),
+      UT_CASE(test_accepts_label_limits),
+      UT_CASE(test_rejects_bad_labels),
   };
   return ut_run("nn_model", cases, UT_COUNT(cases));
 }

@@ -1,7 +1,9 @@
 // libFuzzer target of the model loader (preset `fuzz`). Each input is loaded twice: as it is
 // (exercises the header and CRC checks) and with its CRC field recomputed (reaches the tensor,
 // layer and SSD checks). A model that loads is also planned, so the planner sees valid
-// odd models too.
+// odd models too. Seeds: corpus/synthetic_ops.bin (models/synthetic_ops.bin, no labels) and
+// corpus/synthetic_labels.bin, the same with the label blob bottle, tin_can, written by
+// scoutmodel.with_labels(open("models/synthetic_ops.bin", "rb").read(), ["bottle", "tin_can"]).
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>

@@ -2,7 +2,7 @@
 #ifndef SSD_TINY_DATA_H
 #define SSD_TINY_DATA_H
 
-extern const unsigned char ssd_tiny_model[450072];
+extern const unsigned char ssd_tiny_model[450096];
 extern const unsigned long ssd_tiny_model_size;
 extern const unsigned char ssd_tiny_input[9216];
 extern const unsigned long ssd_tiny_input_size;
