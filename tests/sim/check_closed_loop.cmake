@@ -2,7 +2,10 @@
 # --frames DIR. Passes when the frames came back over the link (FRAMES_MIN or more), no link
 # frame was dropped, every processed frame was written, and summary.json has the closed-loop
 # fields.
-set(args run --room ${ROOM} --policy rotate --speed 0.5 --seed 1 --duration ${DURATION}
+if(NOT DEFINED POLICY)
+  set(POLICY rotate)
+endif()
+set(args run --room ${ROOM} --policy ${POLICY} --speed 0.5 --seed 1 --duration ${DURATION}
          --detector ${DETECTOR} --frames ${OUT}/frames --out ${OUT} --no-pictures)
 if(DEFINED MODEL)
   list(APPEND args --model ${MODEL})
@@ -38,5 +41,13 @@ file(GLOB pngs ${OUT}/frames/*.png)
 list(LENGTH pngs n)
 if(NOT n EQUAL frames)
   message(FATAL_ERROR "${n} frame pictures for ${frames} processed frames")
+endif()
+if(DEFINED OBJECTS_MIN)
+  string(JSON found GET "${j}" objects_found)
+  string(JSON ntargets LENGTH "${j}" targets)
+  if(found LESS ${OBJECTS_MIN} OR ntargets LESS ${OBJECTS_MIN})
+    message(FATAL_ERROR "${found} objects found and ${ntargets} STM32 targets, expected at least ${OBJECTS_MIN}")
+  endif()
+  message("objects found: ${found}, STM32 targets: ${ntargets}")
 endif()
 message("closed loop ok: ${frames} frames, ${ok} link frames")

@@ -35,9 +35,9 @@ run_ctest() {
 
 step "dependencies"
 bash tools/ci/deps.sh || { echo "cannot install dependencies"; exit 1; }
-if [ -f tools/nn/venv.sh ]; then
-  bash tools/nn/venv.sh || echo "note: python runtime venv unavailable; full-model TFLite comparison not registered"
-fi
+# The Python tools with TensorFlow (training, evaluation, TFLite comparison): their tests are
+# registered only where the venv has them, so CI requires it.
+bash tools/nn/venv.sh --train || { echo "cannot install the Python tools (tools/nn/venv.sh --train)"; exit 1; }
 
 step "format check"
 bash tools/ci/format_check.sh || fail "format check"

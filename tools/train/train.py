@@ -219,6 +219,17 @@ def init_score_bias(model, prior=0.01):
             layer.set_weights([k, b])
 
 
+def save_plain_weights(model, a, path):
+    """The weights in build_ssd's own batch-1 graph (plain batch-norm layers), copied by layer
+    name: the file loads with build_ssd.py --weights, export.py and qat.py."""
+    import build_ssd
+    plain = build_ssd.build_model(a.alpha, a.size + (3,), len(a.names), False)
+    for layer in plain.layers:
+        if layer.get_weights():
+            layer.set_weights(model.get_layer(layer.name).get_weights())
+    plain.save_weights(path)
+
+
 def make_step(tf, model, opt, a, bn_training):
     import ssd_targets
 
@@ -243,12 +254,34 @@ def load(a):
     return data
 
 
+def finished_run(tf, a):
+    """True when the run folder's latest checkpoint is at the last step."""
+    latest = tf.train.latest_checkpoint(os.path.join(a.out, "ckpt"))
+    if not latest:
+        return False
+    check_resume(a, run_config(a))
+    return int(tf.train.load_variable(latest, "step/.ATTRIBUTES/VARIABLE_VALUE")) >= a.steps
+
+
+def resave(tf, a):
+    """A finished run: its final weights written again (no frames decoded, no training)."""
+    model, opt = build(tf, a)
+    ckpt = tf.train.Checkpoint(model=model, optimizer=opt, step=tf.Variable(0, dtype=tf.int64))
+    latest = tf.train.latest_checkpoint(os.path.join(a.out, "ckpt"))
+    ckpt.restore(latest).expect_partial()
+    save_plain_weights(model, a, os.path.join(a.out, "model.weights.h5"))
+    print("train: the run was complete (%s); weights written again" % latest)
+    return 0
+
+
 def train(a):
     import tensorflow as tf
     import ssd_targets
     data = load(a)
     if a.check_only:
         return 0
+    if finished_run(tf, a):
+        return resave(tf, a)
     t_load = time.time()
     images = data.load_images(lambda k, n: print("train: decoded %d / %d frames" % (k, n),
                                                  flush=True))
@@ -297,7 +330,10 @@ def train(a):
             print("train: stopped at step %d; run the same command to resume" % k)
             return 130
     wall = time.time() - t_start
-    model.save_weights(os.path.join(a.out, "model.weights.h5"))
+    save_plain_weights(model, a, os.path.join(a.out, "model.weights.h5"))
+    if k == start:
+        print("train: the run was complete at step %d; weights written again" % k)
+        return 0
     summary = {"config": cfg, "data": data.path, "images": len(images), "steps_run": k - start,
                "wall_s_this_run": round(wall, 1), "final_step": k}
     hist_path = os.path.join(a.out, "runs.json")
