@@ -106,6 +106,16 @@ add_test(NAME sim_closed_loop_oracle
                  -DDURATION=10 -DFRAMES_MIN=8 -DOUT=${out}/closed_oracle
                  -P ${here}/check_closed_loop.cmake)
 set_tests_properties(sim_closed_loop_oracle PROPERTIES TIMEOUT 300 LABELS "sim")
+# The shipped trained detector in the loop (models/ssd_050.bin, docs/training.md): a bottle
+# 1.5 m in front of the start must be found by the GAP8 node and placed by the STM32.
+if(EXISTS ${SCOUT_ROOT}/models/ssd_050.bin)
+  add_test(NAME sim_closed_loop_cnn_front
+           COMMAND ${CMAKE_COMMAND} -DSIM=${sim} -DROOM=${here}/rooms/front_object.json
+                   -DDETECTOR=cnn -DMODEL=${SCOUT_ROOT}/models/ssd_050.bin -DDURATION=10
+                   -DFRAMES_MIN=5 -DOBJECTS_MIN=1 -DOUT=${out}/closed_cnn_front
+                   -P ${here}/check_closed_loop.cmake)
+  set_tests_properties(sim_closed_loop_cnn_front PROPERTIES TIMEOUT 300 LABELS "sim")
+endif()
 if(DEFINED ssd050_bin)
   add_test(NAME sim_closed_loop_cnn
            COMMAND ${CMAKE_COMMAND} -DSIM=${sim} -DROOM=${rooms}/paper.json -DDETECTOR=cnn
