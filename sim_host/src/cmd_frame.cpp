@@ -25,7 +25,7 @@ const char *const kCameraUsage =
     "                  [--seed N] [--index N] [--velocity VX,VY] [--yaw-rate DPS] [--bench N]\n"
     "                  [CAMERA OPTIONS]   (writes FILE.json beside: the ground-truth boxes)\n"
     "  scout-sim dataset --rooms FILE... --n N --out DIR [--seed N] [--split train|test]\n"
-    "                  [--min-visible F] [--min-area PX]\n"
+    "                  [--domain train|shifted] [--min-visible F] [--min-area PX]\n"
     "                  [CAMERA OPTIONS]   (DIR/annotations.json, COCO)\n"
     "camera options: [--hfov DEG] [--pitch DEG] [--exposure MS] [--gain G]\n";
 

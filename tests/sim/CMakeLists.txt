@@ -5,11 +5,12 @@ if(NOT SCOUT_PLATFORM STREQUAL "host" OR NOT TARGET scout_sim_core)
 endif()
 
 set(rooms ${SCOUT_ROOT}/rooms)
-foreach(t room models camera_model camera_render camera_source)
+foreach(t room models camera_model camera_render camera_source dataset)
   scout_add_unit_test(sim_${t} SOURCES test_${t}.cpp LIBS scout_sim_core PLATFORMS host TIMEOUT 120)
   target_compile_definitions(sim_${t} PRIVATE SCOUT_ROOMS_DIR="${rooms}")
   set_tests_properties(sim_${t} PROPERTIES LABELS "unit;host;sim")
 endforeach()
+set_tests_properties(sim_dataset PROPERTIES TIMEOUT 300)  # renders 128 frames (ASan: ~1 min)
 
 # The GAP8 node and its timing model. The node is compared with scout-nn on the committed tiny
 # SSD and, where build/venv can import it (tflite, flatbuffers: no TensorFlow), on the 240x320
