@@ -50,7 +50,8 @@ add_library(scout_sim_core STATIC src/room.cpp src/world.cpp src/tof.cpp src/est
                                   src/quad_model.cpp src/cf_controller.cpp src/flow_deck.cpp
                                   src/quad_steps.cpp
                                   src/camera.cpp src/camera_model.cpp src/frame_render.cpp
-                                  src/cmd_frame.cpp src/cmd_dataset.cpp src/frame_source.cpp)
+                                  src/cmd_frame.cpp src/cmd_dataset.cpp src/frame_source.cpp
+                                  src/room_gen.cpp src/cmd_genroom.cpp)
 # sqrt without errno lets the per-pixel sensor loop vectorise (the results are identical).
 set_source_files_properties(src/frame_render.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_include_directories(scout_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

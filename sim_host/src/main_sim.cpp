@@ -21,6 +21,7 @@
 #include "sim/render.hpp"
 #include "sim/report.hpp"
 #include "sim/room.hpp"
+#include "sim/room_gen.hpp"
 #include "sim/sweep.hpp"
 
 namespace {
@@ -42,6 +43,7 @@ constexpr const char *kUsage =
     "  scout-sim replay --frames DIR --model FILE.bin [--model-id N] [--threshold S]\n"
     "                  [--out DIR] [--pictures]   (recorded frames through the GAP8 node)\n"
     "  scout-sim check-room FILE...\n"
+    "  scout-sim gen-room --seed N [--out FILE.json] [--quiet]   (a random room)\n"
     "  scout-sim help\n"
     "model options: [--tof-rate HZ] [--tof-latency MS] [--tof-rays N] [--drift]\n"
     "               [--drone-tau S] [--drone-accel M/S2] [--drone first-order|crazyflie]\n"
@@ -358,9 +360,16 @@ struct CommandSpec {
   int (*run)(int argc, char **argv, int first);
 };
 constexpr CommandSpec kCommands[] = {
-    {"run", main_run},         {"sweep", main_sweep},         {"check-room", main_check},
-    {"frame", sim::cmd_frame}, {"dataset", sim::cmd_dataset}, {"replay", sim::cmd_replay},
-    {"help", main_help},       {"--help", main_help},         {"-h", main_help},
+    {"run", main_run},
+    {"sweep", main_sweep},
+    {"check-room", main_check},
+    {"frame", sim::cmd_frame},
+    {"dataset", sim::cmd_dataset},
+    {"replay", sim::cmd_replay},
+    {"gen-room", sim::cmd_genroom},
+    {"help", main_help},
+    {"--help", main_help},
+    {"-h", main_help},
 };
 
 int dispatch(int argc, char **argv) {

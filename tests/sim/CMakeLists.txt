@@ -140,6 +140,14 @@ add_test(NAME sim_sweep
                  -P ${here}/check_sweep.cmake)
 set_tests_properties(sim_sweep PROPERTIES TIMEOUT 300 LABELS "sim")
 
+# Generated rooms (docs/rooms.md, "Generated rooms").
+scout_add_unit_test(sim_room_gen SOURCES test_room_gen.cpp LIBS scout_sim_core PLATFORMS host
+                    TIMEOUT 300)
+set_tests_properties(sim_room_gen PROPERTIES LABELS "unit;host;sim")
+add_test(NAME sim_genroom_cli
+         COMMAND ${CMAKE_COMMAND} -DSIM=${sim} -DOUT=${out}/genroom -P ${here}/check_genroom.cmake)
+set_tests_properties(sim_genroom_cli PROPERTIES TIMEOUT 60 LABELS "sim")
+
 # Loopback multicast for the udpm tests: a fixture that fails (with instructions) when it
 # cannot be set up, so that the udpm tests never pass without having run over udpm.
 add_test(NAME sim_multicast_setup COMMAND bash ${here}/multicast_setup.sh)
@@ -197,6 +205,7 @@ sim_expect_fail(replay_empty 1 "rooms: no .pgm or .png images in the frame folde
 sim_expect_fail(oracle_params 1 "bad_oracle.json: bias must be a finite number"
                 ${sim} run --detector oracle --oracle ${here}/rooms/bad_oracle.json
                 --room ${rooms}/paper.json --duration 2 --out ${out}/fail)
+sim_expect_fail(genroom_seed 2 "gen-room needs --seed N.*usage:" ${sim} gen-room --out ${out}/x.json)
 sim_expect_fail(arg_lcm 2 "--lcm: \"tcp\" is not memq, udpm" ${sim} run --lcm tcp)
 # The camera commands (docs/sim.md, "Camera"): outputs, determinism, bad input.
 file(MAKE_DIRECTORY ${out}/frame)
