@@ -22,6 +22,7 @@
 #include "sim/report.hpp"
 #include "sim/room.hpp"
 #include "sim/room_gen.hpp"
+#include "sim/soak.hpp"
 #include "sim/sweep.hpp"
 
 namespace {
@@ -44,6 +45,10 @@ constexpr const char *kUsage =
     "                  [--out DIR] [--pictures]   (recorded frames through the GAP8 node)\n"
     "  scout-sim check-room FILE...\n"
     "  scout-sim gen-room --seed N [--out FILE.json] [--quiet]   (a random room)\n"
+    "  scout-sim soak  [--rooms N] [--policies all|all5|P,P,...] [--speeds V,V,...] [--runs N]\n"
+    "                  [--seed N] [--jobs N] [--duration S] [--drone M] [--tof-rays N]\n"
+    "                  [--out DIR] [--no-progress]   (generated rooms, every step checked;\n"
+    "                  exit 4 on a failing flight)\n"
     "  scout-sim help\n"
     "model options: [--tof-rate HZ] [--tof-latency MS] [--tof-rays N] [--drift]\n"
     "               [--drone-tau S] [--drone-accel M/S2] [--drone first-order|crazyflie]\n"
@@ -367,6 +372,7 @@ constexpr CommandSpec kCommands[] = {
     {"dataset", sim::cmd_dataset},
     {"replay", sim::cmd_replay},
     {"gen-room", sim::cmd_genroom},
+    {"soak", sim::cmd_soak},
     {"help", main_help},
     {"--help", main_help},
     {"-h", main_help},

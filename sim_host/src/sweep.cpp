@@ -152,7 +152,7 @@ FlightConfig flight_config_for(const SweepConfig &cfg, const SweepRun &run) {
   fc.policy = run.policy;
   fc.speed_mps = run.speed;
   fc.seed = run.seed;
-  fc.record = false;
+  fc.record = cfg.record;
   fc.log_path.clear();
   if (run.model >= 0) {
     fc.detector.model_path = cfg.models[static_cast<size_t>(run.model)].path;

@@ -147,6 +147,13 @@ set_tests_properties(sim_room_gen PROPERTIES LABELS "unit;host;sim")
 add_test(NAME sim_genroom_cli
          COMMAND ${CMAKE_COMMAND} -DSIM=${sim} -DOUT=${out}/genroom -P ${here}/check_genroom.cmake)
 set_tests_properties(sim_genroom_cli PROPERTIES TIMEOUT 60 LABELS "sim")
+# The soak (docs/sim.md, "Soak"): its per-step checks, and 10 rooms x 5 policies x 60 s.
+scout_add_unit_test(sim_soak SOURCES test_soak.cpp LIBS scout_sim PLATFORMS host TIMEOUT 60)
+set_tests_properties(sim_soak PROPERTIES LABELS "unit;host;sim")
+add_test(NAME sim_soak_short
+         COMMAND ${CMAKE_COMMAND} -DSIM=${sim} -DROOMS=10 -DDURATION=60 -DOUT=${out}/soak
+                 -P ${here}/check_soak.cmake)
+set_tests_properties(sim_soak_short PROPERTIES TIMEOUT 600 LABELS "sim")
 
 # Loopback multicast for the udpm tests: a fixture that fails (with instructions) when it
 # cannot be set up, so that the udpm tests never pass without having run over udpm.
@@ -206,6 +213,10 @@ sim_expect_fail(oracle_params 1 "bad_oracle.json: bias must be a finite number"
                 ${sim} run --detector oracle --oracle ${here}/rooms/bad_oracle.json
                 --room ${rooms}/paper.json --duration 2 --out ${out}/fail)
 sim_expect_fail(genroom_seed 2 "gen-room needs --seed N.*usage:" ${sim} gen-room --out ${out}/x.json)
+sim_expect_fail(soak_speeds 2 "--speeds: \"x\" is not a speed" ${sim} soak --speeds 0.5,x)
+sim_expect_fail(soak_policies 2 "unknown policy \"zigzag\"" ${sim} soak --policies zigzag)
+sim_expect_fail(soak_seed 2 "--seed: the seeds of the rooms and runs pass"
+                ${sim} soak --rooms 3 --seed 4294967295)
 sim_expect_fail(arg_lcm 2 "--lcm: \"tcp\" is not memq, udpm" ${sim} run --lcm tcp)
 # The camera commands (docs/sim.md, "Camera"): outputs, determinism, bad input.
 file(MAKE_DIRECTORY ${out}/frame)

@@ -25,6 +25,7 @@ struct SweepConfig {
   int jobs = 2;
   uint32_t seed = 1;     ///< run r uses seed + r
   bool progress = true;  ///< progress bar on stderr
+  bool record = false;   ///< keep every flight's trajectory (the soak checks each step)
   FlightConfig flight;   ///< template (policy, speed, seed are overwritten)
   /// Closed loop with several models: every configuration is flown with each (empty: the
   /// template's detector alone).
