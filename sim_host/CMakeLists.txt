@@ -1,5 +1,6 @@
 # Host simulator (C++17): Box2D world, ToF / drone / estimator models, LCM link, metrics, pictures.
-# Host only; SCOUT_BUILD_SIM=OFF skips it (the fuzz preset does).
+# Host only; SCOUT_BUILD_SIM=OFF skips it (the fuzz preset configures it for the room and
+# STM32-node fuzzers, tests/fuzz, and builds only their sources).
 if(NOT SCOUT_PLATFORM STREQUAL "host" OR NOT SCOUT_BUILD_SIM)
   return()
 endif()

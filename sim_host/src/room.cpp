@@ -491,7 +491,7 @@ void room_finish(Room &room) {
   if (std::fabs(room.nx * room.cell - w) > kTol || std::fabs(room.ny * room.cell - h) > kTol)
     throw RoomError(src + ":cell: " + num(room.cell) + " m does not divide the bounds (" + num(w) +
                     " x " + num(h) + " m) into whole cells");
-  if (room.nx * room.ny > 1000000)
+  if (static_cast<int64_t>(room.nx) * room.ny > 1000000)  // 64 bits: no overflow (fuzz_room)
     throw RoomError(src + ":cell: more than 10^6 cells");
   room.valid.assign(static_cast<size_t>(room.nx) * room.ny, 0);
   room.cells_total = 0;
