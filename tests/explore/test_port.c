@@ -303,10 +303,11 @@ static void test_port_frozen_driver(void) {
   g_land_at = -1;
   p_policy = EXPLORE_POLICY_ROTATE;
   run(frozen_script);
-  // Frozen readings age after FROZEN_MS (3 s), are stale 300 ms later: hover; dead 2 s after
-  // the last usable one: land.
-  UT_CHECK(g_hover_at >= 50 * 3 && g_hover_at <= 50 * 3 + 20);
-  UT_CHECK(g_land_at >= 50 * 5 && g_land_at <= 50 * 5 + 10);
+  // Frozen readings age after FROZEN_MS (0.5 s), are stale 300 ms later: hover; dead 2 s after
+  // the last usable one: land. In steps of 20 ms.
+  const int frozen = (int)(FROZEN_MS / 20u);
+  UT_CHECK(g_hover_at >= frozen + 15 && g_hover_at <= frozen + 20);
+  UT_CHECK(g_land_at >= frozen + 100 && g_land_at <= frozen + 110);
   UT_EQ(l_mode, EXPLORE_MODE_LAND);
 }
 

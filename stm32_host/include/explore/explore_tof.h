@@ -14,6 +14,14 @@
 extern "C" {
 #endif
 
+/// A port whose readings carry no measurement time (the Crazyflie's range log) treats a range
+/// value that has not changed for this long as frozen, an old reading whatever it claims (the
+/// library's classification then makes the sensor stale and dead as for a silent one), ms.
+/// Real VL53L1x readings change by a few mm from one measurement to the next, so 5 identical
+/// ones at 10 Hz do not happen; 0.5 s of flight on a frozen front range at 1 m/s still leaves the
+/// collision guard room to stop (3 s did not: docs/sim.md, "Faults").
+#define EXPLORE_TOF_FROZEN_MS 500u
+
 typedef enum explore_tof_class {
   EXPLORE_TOF_VALID = 0,
   EXPLORE_TOF_FAR = 1,

@@ -26,8 +26,8 @@
 #include "scout/ring.h"
 
 // A range value that does not change for this long is a frozen driver, not a still drone: the
-// VL53L1x noise (a few mm) changes real readings; 30 identical ones in a row do not happen.
-#define FROZEN_MS 3000u
+// VL53L1x noise (a few mm) changes real readings (explore_tof.h, EXPLORE_TOF_FROZEN_MS).
+#define FROZEN_MS EXPLORE_TOF_FROZEN_MS
 
 /* --- parameters (scout.*), applied at the next start --- */
 // 0 random, 1 wall, 2 spiral, 3 rotate, 4 frontier (explore_policy_id_t); checked at start.
