@@ -10,6 +10,15 @@ void target_link_init(target_link_t *tl) {
   link_decoder_init(&tl->decoder);
 }
 
+bool target_link_gap8_stale(const target_link_t *tl, uint32_t now_ms) {
+  if (tl == NULL || !tl->have_status) {
+    return true;
+  }
+  // A heartbeat stamped after now_ms (a caller's clock behind the link's) is not old.
+  const int32_t age = (int32_t)(now_ms - tl->status_arrival_ms);
+  return age > (int32_t)TARGET_LINK_STALE_MS;
+}
+
 static scout_status_t on_detections(target_link_t *tl, target_map_t *tm, const link_packet_t *pkt,
                                     uint32_t arrival_ms) {
   const scout_status_t st = link_detections_decode(pkt, &tl->det);

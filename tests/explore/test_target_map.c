@@ -446,6 +446,43 @@ static void test_tm_capture_time(void) {
   UT_EQ(g_tm.clock.offset_ms, 3980u);
 }
 
+// The GAP8 is stale without a heartbeat for TARGET_LINK_STALE_MS, fresh again with the next.
+static void test_tm_gap8_stale(void) {
+  init_map();
+  target_link_t tl;
+  target_link_init(&tl);
+  UT_CHECK(target_link_gap8_stale(NULL, 0u));
+  UT_CHECK(target_link_gap8_stale(&tl, 0u));  // never heard of
+  link_status_t hb;
+  memset(&hb, 0, sizeof(hb));
+  hb.state = LINK_DETECTOR_RUNNING;
+  hb.uptime_ms = 500u;
+  link_packet_t pkt;
+  UT_EQ(link_status_encode(&hb, &pkt), SCOUT_OK);
+  UT_EQ(target_link_packet(&tl, &g_tm, &pkt, 1000u), SCOUT_OK);
+  UT_CHECK(!target_link_gap8_stale(&tl, 1000u));
+  UT_CHECK(!target_link_gap8_stale(&tl, 999u));  // a caller's clock behind the arrival
+  UT_CHECK(!target_link_gap8_stale(&tl, 1000u + TARGET_LINK_STALE_MS));
+  UT_CHECK(target_link_gap8_stale(&tl, 1001u + TARGET_LINK_STALE_MS));
+  // A detection is not a heartbeat: it does not make the GAP8 fresh.
+  link_detections_t det;
+  memset(&det, 0, sizeof(det));
+  det.timestamp_ms = 4000u;
+  UT_EQ(link_detections_encode(&det, &pkt), SCOUT_OK);
+  UT_EQ(target_link_packet(&tl, &g_tm, &pkt, 4500u), SCOUT_OK);
+  UT_CHECK(target_link_gap8_stale(&tl, 4500u));
+  hb.uptime_ms = 4100u;
+  UT_EQ(link_status_encode(&hb, &pkt), SCOUT_OK);
+  UT_EQ(target_link_packet(&tl, &g_tm, &pkt, 4600u), SCOUT_OK);
+  UT_CHECK(!target_link_gap8_stale(&tl, 4600u));
+  // Across the wrap of the 32-bit ms clock.
+  hb.uptime_ms = 4200u;
+  UT_EQ(link_status_encode(&hb, &pkt), SCOUT_OK);
+  UT_EQ(target_link_packet(&tl, &g_tm, &pkt, 0xFFFFFF00u), SCOUT_OK);
+  UT_CHECK(!target_link_gap8_stale(&tl, 0x00000100u));
+  UT_CHECK(target_link_gap8_stale(&tl, 0xFFFFFF00u + TARGET_LINK_STALE_MS + 1u));
+}
+
 /* --- link bytes --- */
 
 #define STREAM_FRAMES 16
@@ -730,6 +767,7 @@ static const ut_case_t k_cases[] = {
     UT_CASE(test_tm_link_bytes),      UT_CASE(test_tm_hostile_pose),
     UT_CASE(test_tm_hostile_box),     UT_CASE(test_tm_hostile_config),
     UT_CASE(test_tm_hostile_packets), UT_CASE(test_tm_full),
+    UT_CASE(test_tm_gap8_stale),
 };
 
 int main(void) {

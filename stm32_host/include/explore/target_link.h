@@ -40,8 +40,18 @@ typedef struct target_link {
   uint32_t status_arrival_ms;  ///< STM32 time of the last heartbeat
 } target_link_t;
 
+/// The GAP8 counts as stale when its last heartbeat arrived longer ago than this, ms: it sends
+/// one about every second (nn_detector_config_t.status_every_ms), so three missed ones mean its
+/// application or the link is down. Detections keep being used when they come; the exploration
+/// never depends on the GAP8.
+#define TARGET_LINK_STALE_MS 3000u
+
 /// Resets the counters and the decoder.
 void target_link_init(target_link_t *tl);
+
+/// True when no heartbeat arrived within TARGET_LINK_STALE_MS before now_ms (STM32 clock), none
+/// ever did, or tl is NULL. Modular time: right across the 49-day wrap of the ms clock.
+bool target_link_gap8_stale(const target_link_t *tl, uint32_t now_ms);
 
 /// Dispatches one packet that arrived at arrival_ms (STM32 clock) to tm. SCOUT_OK for an accepted
 /// detection or heartbeat, the decoder's error for a bad message, SCOUT_ERR_UNSUPPORTED for a
