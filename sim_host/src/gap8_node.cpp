@@ -143,7 +143,7 @@ void Gap8Node::on_frame(const void *data, int size) {
   if (enc_.size() < static_cast<size_t>(n))
     enc_.resize(static_cast<size_t>(n));
   msg.encode(enc_.data(), 0, n);
-  lcm_.publish(kChanLink, enc_.data(), static_cast<unsigned>(n));
+  lcm_.publish(cfg_.link_channel.c_str(), enc_.data(), static_cast<unsigned>(n));
   ++published_;
 }
 

@@ -1,11 +1,16 @@
 #include "sim/stm32_node.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 #include "scout_lcm/link_bytes_t.hpp"
 #include "sim/bus.hpp"
 
 namespace sim {
+
+// The Crazyflie app's frozen-driver rule (port/crazyflie/src/scout_app.c, read_ranger): a range
+// that has not changed for EXPLORE_TOF_FROZEN_MS is an old one, whatever its time stamp says.
+constexpr int32_t kFrozenMs = static_cast<int32_t>(EXPLORE_TOF_FROZEN_MS);
 
 Stm32Node::Stm32Node(lcm::LCM &lcm) : lcm_(lcm), buf_(128) {
   reset_targets();
@@ -24,6 +29,8 @@ void Stm32Node::reset_targets() {
   link_chunks_ = link_bytes_ = link_bad_chunks_ = 0;
   in_flight_.clear();
   clock_ms_ = -1;
+  gap8_stale_ = true;
+  gap8_stale_events_ = 0;
 }
 
 std::vector<target_map_target_t> Stm32Node::targets() const {
@@ -58,6 +65,8 @@ Stm32LinkStats Stm32Node::link_stats() const {
   s.tof_used = m.tof_used;
   s.clock_valid = map_.clock.valid;
   s.clock_offset_ms = static_cast<int32_t>(map_.clock.offset_ms);
+  s.gap8_stale = gap8_stale_;
+  s.gap8_stale_events = gap8_stale_events_;
   return s;
 }
 
@@ -88,6 +97,11 @@ void Stm32Node::deliver_link(int32_t now_ms) {
     feed_link(in_flight_.front());
     in_flight_.pop_front();
   }
+  // The app's view of the GAP8: a GAP8 heard from that goes quiet is counted once per silence.
+  const bool stale = target_link_gap8_stale(&link_, static_cast<uint32_t>(now_ms));
+  if (stale && !gap8_stale_ && link_.have_status)
+    ++gap8_stale_events_;
+  gap8_stale_ = stale;
 }
 
 Stm32Node::~Stm32Node() {
@@ -140,6 +154,8 @@ void Stm32Node::on_mission(const void *data, int size) {
     }
     mission_id_ = m.mission_id;
     finished_ = flew_ = have_tof_ = false;
+    for (int32_t &t : frozen_since_ms_)
+      t = -1;
     steps_ = 0;
   }
   scout_lcm::setpoint_t ack{};
@@ -158,6 +174,28 @@ void Stm32Node::on_state(const void *data, int size) {
   state_.decode(data, 0, size);
 }
 
+void Stm32Node::tof_inputs(int32_t now_ms, explore_tof_reading_t *out) {
+  for (int i = 0; i < EXPLORE_TOF_COUNT; ++i) {
+    explore_tof_reading_t &r = out[i];
+    if (!have_tof_ || tof_.measured_ms[i] < 0 || tof_.measured_ms[i] > now_ms) {
+      r.range_mm = EXPLORE_RANGE_NO_READING;
+      r.status = EXPLORE_RANGE_STATUS_NONE;
+      r.age_ms = UINT32_MAX;
+      continue;
+    }
+    r.range_mm = static_cast<uint16_t>(tof_.range_mm[i]);
+    r.status = static_cast<uint8_t>(tof_.status[i]);
+    r.age_ms = static_cast<uint32_t>(now_ms - tof_.measured_ms[i]);
+    if (frozen_since_ms_[i] < 0 || r.range_mm != frozen_mm_[i]) {
+      frozen_mm_[i] = r.range_mm;
+      frozen_since_ms_[i] = now_ms;
+    }
+    const int32_t same = now_ms - frozen_since_ms_[i];
+    if (r.range_mm != EXPLORE_RANGE_NO_READING && same > kFrozenMs)
+      r.age_ms = std::max(r.age_ms, static_cast<uint32_t>(same));
+  }
+}
+
 void Stm32Node::on_clock(const void *data, int size) {
   scout_lcm::sim_clock_t clk;
   if (clk.decode(data, 0, size) < 0 || !running_)
@@ -165,17 +203,7 @@ void Stm32Node::on_clock(const void *data, int size) {
   deliver_link(clk.time_ms);
   explore_input_t in;
   std::memset(&in, 0, sizeof in);
-  for (int i = 0; i < EXPLORE_TOF_COUNT; ++i) {
-    if (have_tof_ && tof_.measured_ms[i] >= 0 && tof_.measured_ms[i] <= clk.time_ms) {
-      in.tof[i].range_mm = static_cast<uint16_t>(tof_.range_mm[i]);
-      in.tof[i].status = static_cast<uint8_t>(tof_.status[i]);
-      in.tof[i].age_ms = static_cast<uint32_t>(clk.time_ms - tof_.measured_ms[i]);
-    } else {
-      in.tof[i].range_mm = EXPLORE_RANGE_NO_READING;
-      in.tof[i].status = EXPLORE_RANGE_STATUS_NONE;
-      in.tof[i].age_ms = UINT32_MAX;
-    }
-  }
+  tof_inputs(clk.time_ms, in.tof);
   in.state.x = state_.x;
   in.state.y = state_.y;
   in.state.z = state_.z;

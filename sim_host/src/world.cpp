@@ -223,6 +223,10 @@ void World::step_crazyflie(const Command &cmd, double dt) {
     }
     c.motors_were_on = cmd.motors_on;
     c.body.step(pwm, h);
+    if (ext_fx_ != 0.0 || ext_fy_ != 0.0) {  // a gust (set_external_force)
+      c.body.vel.x() += ext_fx_ / c.body.params().mass_kg * h;
+      c.body.vel.y() += ext_fy_ / c.body.params().mass_kg * h;
+    }
     if (c.body.pos.z() <= 0.0)
       c.body.rest_on_floor();
     c.flow.update(c.body, h);
@@ -294,6 +298,11 @@ void World::step_first_order(const Command &cmd, double dt) {
   }
   vx += ax * dt;
   vy += ay * dt;
+  if ((ext_fx_ != 0.0 || ext_fy_ != 0.0) && truth_.z > 0.0) {  // a gust (set_external_force)
+    const double m = static_cast<double>(drone_->GetMass());
+    vx += ext_fx_ / m * dt;
+    vy += ext_fy_ / m * dt;
+  }
   if (truth_.z <= 0.0)
     vx = vy = 0.0;  // sitting on the floor
   move_disc(vx, vy, dt);

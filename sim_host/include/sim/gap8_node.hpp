@@ -42,6 +42,7 @@ struct Gap8NodeConfig {
   int threads = 1;   ///< host threads the reference path splits each layer over, 1..8
   Gap8TimingParams timing = gap8_timing_table2(0);  ///< set to the model id's row by default
   bool timing_from_model_id = true;                 ///< true: timing = gap8_timing_table2(model_id)
+  std::string link_channel = "SCOUT_LINK";          ///< where the link bytes go (bus.hpp kChanLink)
 };
 
 class Gap8Node {

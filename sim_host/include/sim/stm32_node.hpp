@@ -48,6 +48,10 @@ struct Stm32LinkStats {
   uint32_t tof_used = 0;        ///< boxes whose range used the front ToF
   bool clock_valid = false;     ///< a GAP8 clock offset is known
   int32_t clock_offset_ms = 0;  ///< STM32 (mission) time - GAP8 time, ms
+  /// target_link_gap8_stale at the latest clock step.
+  bool gap8_stale = true;
+  /// Times a GAP8 heard from went stale (no heartbeat for TARGET_LINK_STALE_MS).
+  uint32_t gap8_stale_events = 0;
 };
 
 class Stm32Node {
@@ -77,6 +81,8 @@ class Stm32Node {
   Stm32LinkStats link_stats() const;
   /// The firmware's own state, for tests.
   const target_map_t &target_map() const { return map_; }
+  /// The exploration library's state of this mission (mode, counters), for tests and reports.
+  const explore_t &explore() const { return ex_; }
 
  private:
   void on_mission(const void *data, int size);
@@ -86,6 +92,9 @@ class Stm32Node {
   void on_link(const void *data, int size);
   void reset_targets();
   void send(const scout_lcm::setpoint_t &sp);
+  /// The firmware's ToF inputs at now_ms from the latest ToF message, with the app's
+  /// frozen-driver rule (a range unchanged for EXPLORE_TOF_FROZEN_MS is old).
+  void tof_inputs(int32_t now_ms, explore_tof_reading_t *out);
 
   lcm::LCM &lcm_;
   std::vector<lcm_subscription_t *> subs_;
@@ -93,6 +102,9 @@ class Stm32Node {
   scout_lcm::tof_t tof_{};
   scout_lcm::state_t state_{};
   bool have_tof_ = false;
+  /// The frozen-driver rule: the last range of each sensor and since when (-1 unset), ms.
+  uint16_t frozen_mm_[EXPLORE_TOF_COUNT] = {};
+  int32_t frozen_since_ms_[EXPLORE_TOF_COUNT] = {-1, -1, -1, -1, -1};
   bool running_ = false, quit_ = false, finished_ = false, flew_ = false;
   int32_t mission_id_ = 0;
   int64_t steps_ = 0;
@@ -105,6 +117,9 @@ class Stm32Node {
   /// Chunks still on the wire: their last byte arrives after the latest clock step.
   std::deque<scout_lcm::link_bytes_t> in_flight_;
   int32_t clock_ms_ = -1;  ///< time of the latest clock step
+  /// target_link_gap8_stale at the latest clock step, and the times it became stale.
+  bool gap8_stale_ = true;
+  uint32_t gap8_stale_events_ = 0;
   void feed_link(const scout_lcm::link_bytes_t &m);
   void deliver_link(int32_t now_ms);
 };

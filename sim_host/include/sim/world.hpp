@@ -82,6 +82,12 @@ class World {
 
   /// Advances the physics by dt seconds with the command held constant.
   void step(const Command &cmd, double dt);
+  /// An external horizontal force on the drone (a gust), world frame, N; held until changed
+  /// (0, 0 = none). It accelerates the body by force / mass on top of the model's response.
+  void set_external_force(double fx_n, double fy_n) {
+    ext_fx_ = fx_n;
+    ext_fy_ = fy_n;
+  }
   const Truth &truth() const { return truth_; }
   /// Contact begin events between the drone and the room while airborne.
   int collisions() const { return collisions_; }
@@ -121,6 +127,7 @@ class World {
   int collisions_ = 0;
   int contacts_ = 0;
   int64_t free_steps_ = 0;
+  double ext_fx_ = 0, ext_fy_ = 0;  ///< set_external_force, N
   std::unique_ptr<Crazyflie> cf_;
 };
 
