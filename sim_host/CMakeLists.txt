@@ -74,7 +74,7 @@ endif()
 add_library(scout_sim STATIC src/stm32_node.cpp src/flight.cpp src/flight_nodes.cpp
                              src/flight_link.cpp src/flight_detector.cpp src/flight_media.cpp
                              src/detection.cpp src/sweep.cpp src/sweep_detection.cpp
-                             src/cmd_replay.cpp
+                             src/cmd_replay.cpp src/faults.cpp src/faults_node.cpp
                              src/report.cpp src/soak.cpp src/cmd_soak.cpp)
 target_link_libraries(scout_sim PUBLIC scout_sim_core scout_sim_gap8 explore)
 

@@ -144,6 +144,7 @@ class DetectorNode : public FlightNode {
     g.threads = cfg_.threads;
     g.detector.camera_w = cfg_.rig.width;
     g.detector.camera_h = cfg_.rig.height;
+    g.link_channel = ctx.link_tx;
     gap8_ = std::make_unique<Gap8Node>(ctx.bus.lcm(), g);
     timing_ = std::make_unique<Gap8Timing>(gap8_->timing().params());
   }
@@ -213,7 +214,7 @@ class DetectorNode : public FlightNode {
     }
     m.size = static_cast<int32_t>(m.data.size());
     m.time_ms = static_cast<int32_t>(std::lround((p.t_s + timing_->latency_s(m.size)) * 1000.0));
-    ctx.bus.publish(kChanLink, m, int64_t(m.time_ms) * 1000);
+    ctx.bus.publish(ctx.link_tx, m, int64_t(m.time_ms) * 1000);
   }
 
   // Every link chunk also reaches this node: it decodes what crossed the link (as the STM32

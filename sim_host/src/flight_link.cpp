@@ -11,6 +11,7 @@
 #include "scout_lcm/state_t.hpp"
 #include "scout_lcm/tof_t.hpp"
 #include "sim/explore_api.hpp"
+#include "sim/faults_node.hpp"
 #include "sim/flight_nodes.hpp"
 #include "sim/stm32_node.hpp"
 
@@ -73,6 +74,7 @@ class FirmwareLinkNode : public FlightNode {
 
   void start(FlightContext &ctx) override {
     sink_.want_step = -1;
+    sink_.got = false;
     if (ctx.memq)
       start_memq(ctx);
     else
@@ -83,6 +85,8 @@ class FirmwareLinkNode : public FlightNode {
 
   void step(FlightContext &ctx) override {
     const int64_t t_us = int64_t(ctx.t_ms) * 1000;
+    if (ctx.faults != nullptr && !fault_exchange(ctx))
+      return;  // the STM32 node is down (stm32_restart): no exchange this step
     if (ctx.tof_fresh) {
       publish_tof(ctx, t_us);
       ctx.tof_fresh = false;
@@ -118,6 +122,20 @@ class FirmwareLinkNode : public FlightNode {
   }
 
  private:
+  // Faults: false while the STM32 node is down; a node back from a restart gets a new mission
+  // (a new id: what it knew is gone) with the mission time that was left.
+  bool fault_exchange(FlightContext &ctx) {
+    if (ctx.faults->firmware_down(ctx))
+      return false;
+    const double mission_s = ctx.faults->take_restart(ctx);
+    if (mission_s > 0) {
+      sink_.mission_id = (sink_.mission_id + 1) & 0x7fffffff;
+      mission_s_ = mission_s;
+      start(ctx);
+    }
+    return true;
+  }
+
   scout_lcm::mission_t mission_msg(const FlightContext &ctx) const {
     scout_lcm::mission_t mission{};
     mission.command = scout_lcm::mission_t::START;
@@ -125,7 +143,7 @@ class FirmwareLinkNode : public FlightNode {
     mission.policy = static_cast<int8_t>(ctx.policy);
     mission.speed_mps = static_cast<float>(ctx.cfg.speed_mps);
     mission.seed = ctx.cfg.seed;
-    mission.mission_time_s = static_cast<float>(ctx.cfg.duration_s);
+    mission.mission_time_s = static_cast<float>(mission_s_ > 0 ? mission_s_ : ctx.cfg.duration_s);
     mission.step_period_ms = ctx.cfg.step_period_ms;
     return mission;
   }
@@ -161,6 +179,8 @@ class FirmwareLinkNode : public FlightNode {
       tmsg_.status[i] = r[i].status;
       tmsg_.measured_ms[i] = r[i].measured_ms;
     }
+    if (ctx.faults != nullptr)
+      ctx.faults->on_tof(ctx, tmsg_);
     ctx.bus.publish(kChanTof, tmsg_, t_us);
   }
 
@@ -174,6 +194,8 @@ class FirmwareLinkNode : public FlightNode {
     smsg_.vx = static_cast<float>(e.vx);
     smsg_.vy = static_cast<float>(e.vy);
     smsg_.battery_v = static_cast<float>(battery_v(ctx.metrics.airborne_time()));
+    if (ctx.faults != nullptr)
+      ctx.faults->on_state(ctx, smsg_);
     ctx.bus.publish(kChanState, smsg_, t_us);
   }
 
@@ -232,6 +254,7 @@ class FirmwareLinkNode : public FlightNode {
   lcm_subscription_t *sub_ = nullptr;
   lcm_t *lcm_ = nullptr;
   uint64_t handled_ = 0;
+  double mission_s_ = 0;  ///< mission time of a restarted mission, s (0: cfg.duration_s)
   scout_lcm::tof_t tmsg_{};
   scout_lcm::state_t smsg_{};
   scout_lcm::sim_clock_t cmsg_{};

@@ -1,6 +1,7 @@
 // The flight context, the simulator-side nodes (physics, camera, recorder) and the node list.
 #include "sim/flight_nodes.hpp"
 
+#include "sim/faults_node.hpp"
 #include "sim/flight_detector.hpp"
 
 #include <algorithm>
@@ -129,6 +130,9 @@ void flight_add_nodes(FlightContext &ctx) {
   if (ctx.cfg.in_process_node)
     ctx.add(make_stm32_inproc_node(ctx));
   ctx.add(make_firmware_link_node(ctx));  // step: the setpoint of step k into ctx.sp / ctx.cmd
+  // step: after the link (watchdog, mode changes), before the physics (gust).
+  if (auto faults = make_fault_node(ctx))
+    ctx.add(std::move(faults));
   if (ctx.cfg.record)
     ctx.add(make_recorder_node());  // step: reads ctx.sp, so after the link
   ctx.add(make_physics_node());

@@ -37,6 +37,7 @@ constexpr const char *kUsage =
     "                  [--node inproc|process] [--pace X] [--connect-timeout-ms MS]\n"
     "                  [--setpoint-timeout-ms MS] [--no-pictures] [--quiet] [MODEL OPTIONS]\n"
     "                  [DETECTOR OPTIONS] [--frames DIR] [--video FILE.mp4]\n"
+    "                  [--faults FILE.json]   (a fault schedule, faults/*.json)\n"
     "  scout-sim sweep [--room FILE] [--policies all|all5|P,P,...] [--speeds V,V,...]\n"
     "                  [--runs N]\n"
     "                  [--jobs N] [--seed N] [--duration S] [--out DIR] [--no-progress]\n"
@@ -61,7 +62,7 @@ constexpr const char *kUsage =
     "          --tof-rays 3 --drone-tau 0.15 --drone-accel 3 (no drift) --detector none\n"
     "          --model-id 0 --threshold 0.3 --detector-threads 2 (no trained model ships\n"
     "          yet: cnn needs --model)\n"
-    "exit status: 0 ok, 2 bad arguments, 3 bad room file, 1 other failure\n";
+    "exit status: 0 ok, 2 bad arguments or fault file, 3 bad room file, 1 other failure\n";
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -178,6 +179,12 @@ sim::FlightConfig run_config(const Args &a) {
   if ((!fc.detector.frames_dir.empty() || !fc.detector.video_path.empty()) &&
       fc.detector.kind == "none")
     throw UsageError("--frames and --video need --detector oracle or cnn");
+  if (a.has("--faults")) {
+    fc.faults = sim::faults_load(a.str("--faults", ""));
+    if (fc.faults.has_link() && fc.detector.kind == "none")
+      throw UsageError("--faults " + fc.faults.source +
+                       ": link faults need --detector oracle or cnn (the GAP8 sends nothing)");
+  }
   return fc;
 }
 
@@ -337,7 +344,7 @@ std::set<std::string> flight_values_and(std::initializer_list<std::string> more)
 int main_run(int argc, char **argv, int first) {
   static const std::set<std::string> values =
       flight_values_and({"--policy", "--speed", "--lcm", "--log", "--node", "--connect-timeout-ms",
-                         "--setpoint-timeout-ms", "--pace", "--frames", "--video"});
+                         "--setpoint-timeout-ms", "--pace", "--frames", "--video", "--faults"});
   return cmd_run(Args(argc, argv, first, values, {"--drift", "--no-pictures", "--quiet"}));
 }
 
@@ -403,6 +410,9 @@ int main(int argc, char **argv) {
   } catch (const sim::RoomError &e) {
     std::fprintf(stderr, "scout-sim: bad room file: %s\n", e.what());
     return 3;
+  } catch (const sim::FaultFileError &e) {
+    std::fprintf(stderr, "scout-sim: bad fault file: %s\n", e.what());
+    return 2;
   } catch (const std::exception &e) {
     std::fprintf(stderr, "scout-sim: %s\n", e.what());
     return 1;

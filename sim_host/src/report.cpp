@@ -96,6 +96,8 @@ void report_summary(const std::string &path, const Room &room, const FlightConfi
   j["tof_rate_hz"] = cfg.tof.rate_hz;
   j["drift"] = cfg.drift.enabled;
   j["drone"] = drone_model_name(cfg.drone.model);
+  if (!cfg.faults.empty())
+    j["faults"] = faults_summary(res.faults);
   std::ofstream out(path);
   out << j.dump(2) << "\n";
   if (!out)

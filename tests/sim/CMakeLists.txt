@@ -245,3 +245,91 @@ sim_expect_fail(udpm_no_node 1 "no STM32 node acknowledged the mission within 10
                 ${sim} run --room ${rooms}/paper.json --lcm "udpm://239.255.76.67:7699?ttl=0"
                 --connect-timeout-ms 1000 --duration 5 --out ${out}/fail)
 set_tests_properties(sim_fail_udpm_no_node PROPERTIES FIXTURES_REQUIRED multicast)
+
+# Fault injection (docs/sim.md, "Faults"): the parser, the shipped schedules and the gust force
+# as unit tests; then every shipped schedule flown on the paper room (60 s, 0.5 m/s, seed 1):
+# no collision, every fault injected, and the documented reaction of the supervisor.
+scout_add_unit_test(sim_faults SOURCES test_faults.cpp LIBS scout_sim PLATFORMS host TIMEOUT 120)
+target_compile_definitions(sim_faults PRIVATE SCOUT_ROOMS_DIR="${rooms}"
+                                              SCOUT_FAULTS_DIR="${SCOUT_ROOT}/faults")
+set_tests_properties(sim_faults PROPERTIES LABELS "unit;host;sim")
+set(fault_dir ${SCOUT_ROOT}/faults)
+function(sim_fault name schedule)
+  cmake_parse_arguments(F "TWICE" "" "ARGS;CHECKS" ${ARGN})
+  add_test(NAME sim_fault_${name}
+           COMMAND ${CMAKE_COMMAND} -DSIM=${sim} -DROOM=${rooms}/paper.json
+                   -DSCHEDULE=${fault_dir}/${schedule}.json "-DARGS=--duration;60;${F_ARGS}"
+                   "-DCHECKS=${F_CHECKS}" -DTWICE=${F_TWICE} -DOUT=${out}/fault_${name}
+                   -P ${here}/check_faults.cmake)
+  set_tests_properties(sim_fault_${name} PROPERTIES TIMEOUT 600 LABELS "sim")
+endfunction()
+set(fi faults.injected)
+set(fe faults.supervisor_events)
+sim_fault(tof_stuck tof_stuck CHECKS
+          "${fi}.0.stuck_mm LESS 4000" "${fi}.0.reaction STREQUAL hover"
+          "${fi}.0.reaction_s GREATER 0.75" "${fi}.0.reaction_s LESS 0.9"
+          "${fi}.0.resumed_s LESS 1.6" "${fi}.1.stuck_mm LESS 4000"
+          "${fi}.1.reaction STREQUAL hover" "${fi}.1.mode_after STREQUAL landed"
+          "landed STREQUAL ON")
+sim_fault(tof_dropout tof_dropout CHECKS
+          "${fi}.0.reaction STREQUAL hover" "${fi}.0.reaction_s LESS 0.4"
+          "${fi}.0.resumed_s LESS 1.2" "${fi}.1.reaction STREQUAL none"
+          "${fi}.1.mode_after STREQUAL explore" "${fe}.emergency EQUAL 0" "landed STREQUAL ON")
+sim_fault(tof_invalid tof_invalid CHECKS
+          "${fi}.0.reaction STREQUAL none" "${fi}.1.reaction STREQUAL hover"
+          "${fi}.1.reaction_s LESS 0.4" "${fe}.mode_changes.3.to STREQUAL land"
+          "${fe}.mode_changes.3.t_s GREATER 26.9" "${fe}.mode_changes.3.t_s LESS 27.2"
+          "${fi}.1.mode_after STREQUAL landed" "landed STREQUAL ON")
+sim_fault(estimate_drift estimate_drift CHECKS
+          "${fi}.0.reaction STREQUAL none" "${fi}.0.max_offset_m GREATER 2.2"
+          "${fi}.0.max_offset_m LESS 2.45" "${fe}.hover EQUAL 0")
+sim_fault(estimate_jump estimate_jump CHECKS
+          "${fi}.0.reaction STREQUAL none" "${fi}.0.max_offset_m GREATER 1.8"
+          "${fi}.1.reaction STREQUAL hover" "${fi}.1.reaction_s LESS 0.05"
+          "${fi}.1.resumed_s LESS 0.6" "faults.firmware.input_faults EQUAL 25"
+          "${fe}.emergency EQUAL 0")
+sim_fault(link_silent link_silent ARGS --detector oracle CHECKS
+          "${fi}.0.reaction STREQUAL none" "faults.link.gap8_stale_events EQUAL 1"
+          "faults.link.gap8_stale_at_end STREQUAL OFF" "${fe}.hover EQUAL 0")
+sim_fault(link_corrupt link_corrupt TWICE ARGS --detector oracle CHECKS
+          "${fi}.0.reaction STREQUAL none" "faults.link.bad_checksum GREATER 0"
+          "faults.link.frames_ok GREATER 0" "${fe}.hover EQUAL 0")
+sim_fault(link_duplicate link_duplicate ARGS --detector oracle CHECKS
+          "${fi}.0.reaction STREQUAL none" "faults.link.gap8_reboots EQUAL 0"
+          "faults.link.bad_checksum EQUAL 0" "${fe}.hover EQUAL 0")
+sim_fault(link_flood link_flood ARGS --detector oracle CHECKS
+          "${fi}.0.reaction STREQUAL none" "faults.link.garbage_bytes GREATER 10000"
+          "faults.link.frames_ok GREATER 0" "${fe}.hover EQUAL 0")
+sim_fault(frame_late frame_late ARGS --detector oracle CHECKS
+          "${fi}.0.reaction STREQUAL none" "${fi}.1.reaction STREQUAL none"
+          "faults.link.boxes_no_pose GREATER 0" "faults.link.boxes_mapped GREATER 0")
+sim_fault(battery_sag battery_sag CHECKS
+          "${fi}.0.reaction STREQUAL none" "${fi}.0.min_battery_v LESS 3.2"
+          "${fi}.1.reaction STREQUAL land" "${fi}.1.reaction_s GREATER 3.7"
+          "${fi}.1.reaction_s LESS 4.0" "landed STREQUAL ON")
+sim_fault(gust gust CHECKS "${fi}.0.reaction STREQUAL none" "${fi}.1.reaction STREQUAL none")
+sim_fault(gust_crazyflie gust ARGS --drone crazyflie CHECKS
+          "${fi}.0.reaction STREQUAL none" "${fi}.1.reaction STREQUAL none")
+sim_fault(stm32_restart stm32_restart CHECKS
+          "${fi}.0.reaction STREQUAL takeoff" "${fi}.0.reaction_s GREATER_EQUAL 1.0"
+          "${fi}.0.reaction_s LESS 1.05" "${fi}.0.resumed_s LESS 2.0" "${fe}.restarts EQUAL 1"
+          "landed STREQUAL ON" "sim_time_s LESS 64")
+# Bad fault files and options: status 2, a message naming the file, the entry and the field.
+sim_expect_fail(faults_json 2 "bad fault file: .*bad_json.json: invalid JSON"
+                ${sim} run --faults ${here}/faults/bad_json.json --out ${out}/fail)
+sim_expect_fail(faults_kind 2 "bad_kind.json: faults\\[1\\]: kind: \"tof_melt\" is not a fault kind"
+                ${sim} run --faults ${here}/faults/bad_kind.json --out ${out}/fail)
+sim_expect_fail(faults_sensor 2
+                "bad_sensor.json: faults\\[0\\] \\(tof_dropout\\): sensor: \"middle\" is not front"
+                ${sim} run --faults ${here}/faults/bad_sensor.json --out ${out}/fail)
+sim_expect_fail(faults_range 2
+                "bad_range.json: faults\\[0\\] \\(gust\\): force_n: 3 is out of range \\(0, 1\\]"
+                ${sim} run --faults ${here}/faults/bad_range.json --out ${out}/fail)
+sim_expect_fail(faults_field 2
+                "bad_field.json: faults\\[0\\] \\(battery_sag\\): volts: not a field of battery_sag"
+                ${sim} run --faults ${here}/faults/bad_field.json --out ${out}/fail)
+sim_expect_fail(faults_missing 2 "no-such.json: cannot open fault file"
+                ${sim} run --faults ${here}/faults/no-such.json --out ${out}/fail)
+sim_expect_fail(faults_link_detector 2
+                "--faults .*link_silent.json: link faults need --detector oracle or cnn"
+                ${sim} run --faults ${fault_dir}/link_silent.json --out ${out}/fail)

@@ -13,6 +13,7 @@
 #include "sim/camera_model.hpp"
 #include "sim/detection.hpp"
 #include "sim/estimator.hpp"
+#include "sim/faults.hpp"
 #include "sim/room.hpp"
 #include "sim/tof.hpp"
 #include "sim/world.hpp"
@@ -54,6 +55,7 @@ struct FlightConfig {
   DriftParams drift;
   CameraParams camera;
   DetectorConfig detector;  ///< the closed loop: camera frames -> detector -> STM32
+  FaultSchedule faults;     ///< faults to inject (--faults FILE; empty = none)
 };
 
 /// A target of the STM32's map at the end of the flight, against the room's objects.
@@ -101,6 +103,7 @@ struct FlightResult {
   std::vector<double> objects_first_seen_s;  ///< per object, s; negative = never
   std::vector<TrajRow> trajectory;
   DetectionResult detection;  ///< closed loop (detector != none)
+  FaultResult faults;         ///< fault injection (cfg.faults not empty)
 };
 
 /// Policy name -> explore_policy_id_t, -1 when unknown.

@@ -34,6 +34,7 @@ namespace sim {
 
 class FlightNode;
 class Stm32Node;
+class FaultInjector;
 
 /// Everything the nodes of one flight share. Built before the nodes, destroyed after them.
 struct FlightContext {
@@ -60,6 +61,10 @@ struct FlightContext {
   Camera camera;
   std::vector<std::unique_ptr<FlightNode>> nodes;  ///< in registration (= phase) order
   Stm32Node *stm32 = nullptr;  ///< the in-process firmware (cfg.in_process_node), else null
+  /// The fault node (cfg.faults, faults_node.hpp), else null.
+  FaultInjector *faults = nullptr;
+  /// The channel the GAP8 side publishes its link chunks on (the fault node relays them).
+  const char *link_tx = kChanLink;
 
   int64_t k = 0;               ///< firmware step index
   int32_t t_ms = 0;            ///< k * period_ms
