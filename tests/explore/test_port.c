@@ -128,7 +128,13 @@ void cpxRegisterAppMessageHandler(cpxAppMessageHandlerCallback_t callback) {
   g_cpx_handler = callback;
 }
 
-int consolePrintf(const char *fmt, ...) {
+// The firmware's consolePrintf is a macro over eprintf(consolePutchar, ...).
+int consolePutchar(int ch) {
+  return ch;
+}
+
+int eprintf(putc_t putcf, const char *fmt, ...) {
+  UT_CHECK(putcf == consolePutchar);
   va_list ap;
   va_start(ap, fmt);
   int n = vsnprintf(g_console, sizeof(g_console), fmt, ap);

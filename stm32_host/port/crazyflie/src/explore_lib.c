@@ -1,6 +1,6 @@
-// The exploration library and the parts of the shared core it uses, compiled into the app by the
-// firmware's Kbuild as one translation unit (Kbuild only builds objects below the app folder).
-// The CMake build links the same sources as libexplore.a / libscout_common.a instead.
+// The exploration library and the parts of the shared core it and the app use, compiled into the
+// app by the firmware's Kbuild as one translation unit (Kbuild only builds objects below the app
+// folder). The CMake build links the same sources as libexplore.a / libscout_common.a instead.
 #include "../../../src/explore.c"
 #include "../../../src/explore_config.c"
 #include "../../../src/explore_frontier.c"
@@ -16,4 +16,5 @@
 #include "../../../src/target_link.c"
 #include "../../../../common/src/angle.c"
 #include "../../../../common/src/link.c"
+#include "../../../../common/src/ring.c"
 #include "../../../../common/src/rng.c"

@@ -20,6 +20,9 @@
 #include "stabilizer_types.h"
 #include "task.h"
 
+// The layout the app was written against (the real headers in a firmware build, fw_api/ in CI).
+#include "fw_layout.h"
+
 #include "explore/explore.h"
 #include "explore/target_link.h"
 #include "explore/target_map.h"
