@@ -18,7 +18,12 @@ if(SCOUT_PLATFORM STREQUAL "stm32")
   target_compile_options(scout_common PRIVATE -fcallgraph-info=su)
 endif()
 
+# Processor-in-the-loop messages (simulator <-> bare-metal image), outside the explore budget.
+scout_add_firmware_library(explore_pil SOURCES src/pil_msg.c
+                           PUBLIC_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include DEPS explore)
+
 add_subdirectory(port/crazyflie)
+add_subdirectory(port/baremetal)
 
 if(SCOUT_PLATFORM STREQUAL "stm32")
   # Size (.text <= 12 KB, .data + .bss <= 1 KB) and stack (< 512 B per step) budgets.
