@@ -75,11 +75,17 @@ add_library(scout_sim STATIC src/stm32_node.cpp src/flight.cpp src/flight_nodes.
                              src/flight_link.cpp src/flight_detector.cpp src/flight_media.cpp
                              src/detection.cpp src/sweep.cpp src/sweep_detection.cpp
                              src/cmd_replay.cpp src/faults.cpp src/faults_node.cpp
-                             src/report.cpp src/soak.cpp src/cmd_soak.cpp)
-target_link_libraries(scout_sim PUBLIC scout_sim_core scout_sim_gap8 explore)
+                             src/report.cpp src/soak.cpp src/cmd_soak.cpp src/qemu_node.cpp)
+target_link_libraries(scout_sim PUBLIC scout_sim_core scout_sim_gap8 explore explore_pil)
+# --node qemu: the processor-in-the-loop image of stm32_host/port/baremetal ("" when not built).
+set_source_files_properties(src/qemu_node.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "SCOUT_PIL_IMAGE=\"${SCOUT_PIL_IMAGE}\"")
 
 add_executable(scout-sim src/main_sim.cpp)
 target_link_libraries(scout-sim PRIVATE scout_sim)
+if(TARGET scout_pil_image)
+  add_dependencies(scout-sim scout_pil_image)
+endif()
 add_executable(scout-sim-steps src/main_steps.cpp)
 target_link_libraries(scout-sim-steps PRIVATE scout_sim_core)
 add_executable(scout-stm32-node src/main_stm32_node.cpp)

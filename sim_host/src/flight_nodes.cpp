@@ -3,6 +3,7 @@
 
 #include "sim/faults_node.hpp"
 #include "sim/flight_detector.hpp"
+#include "sim/qemu_node.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -127,8 +128,8 @@ std::unique_ptr<FlightNode> make_recorder_node() {
 }
 
 void flight_add_nodes(FlightContext &ctx) {
-  if (ctx.cfg.in_process_node)
-    ctx.add(make_stm32_inproc_node(ctx));
+  if (ctx.cfg.in_process_node)  // the host-compiled library, or the image under QEMU
+    ctx.add(ctx.cfg.qemu_image.empty() ? make_stm32_inproc_node(ctx) : make_qemu_node(ctx));
   ctx.add(make_firmware_link_node(ctx));  // step: the setpoint of step k into ctx.sp / ctx.cmd
   // step: after the link (watchdog, mode changes), before the physics (gust).
   if (auto faults = make_fault_node(ctx))

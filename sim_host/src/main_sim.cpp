@@ -18,6 +18,7 @@
 #include "sim/cmd_camera.hpp"
 #include "sim/cmd_replay.hpp"
 #include "sim/flight.hpp"
+#include "sim/qemu_node.hpp"
 #include "sim/render.hpp"
 #include "sim/report.hpp"
 #include "sim/room.hpp"
@@ -34,7 +35,8 @@ constexpr const char *kUsage =
     "  scout-sim run   [--room FILE] [--policy random|wall|spiral|rotate|frontier]\n"
     "                  [--speed M/S]\n"
     "                  [--duration S] [--seed N] [--out DIR] [--lcm memq|udpm|URL] [--log FILE]\n"
-    "                  [--node inproc|process] [--pace X] [--connect-timeout-ms MS]\n"
+    "                  [--node host|qemu|process] [--qemu-image FILE.elf] [--qemu-bin PATH]\n"
+    "                  [--pace X] [--connect-timeout-ms MS]\n"
     "                  [--setpoint-timeout-ms MS] [--no-pictures] [--quiet] [MODEL OPTIONS]\n"
     "                  [DETECTOR OPTIONS] [--frames DIR] [--video FILE.mp4]\n"
     "                  [--faults FILE.json]   (a fault schedule, faults/*.json)\n"
@@ -148,16 +150,32 @@ std::string lcm_url(const std::string &lcm) {
   throw UsageError("--lcm: \"" + lcm + "\" is not memq, udpm or a memq:// / udpm:// URL");
 }
 
+// --node qemu: the processor-in-the-loop image (this build's unless --qemu-image) and QEMU.
+void qemu_options(const Args &a, bool qemu, sim::FlightConfig &fc) {
+  if (!qemu) {
+    if (a.has("--qemu-image") || a.has("--qemu-bin"))
+      throw UsageError("--qemu-image and --qemu-bin need --node qemu");
+    return;
+  }
+  fc.qemu_image = a.str("--qemu-image", sim::qemu_default_image());
+  if (fc.qemu_image.empty())
+    throw UsageError(
+        "--node qemu: this build has no processor-in-the-loop image (arm-none-eabi-gcc was not "
+        "found at configure time); pass --qemu-image FILE.elf");
+  fc.qemu_bin = a.str("--qemu-bin", "qemu-system-arm");
+}
+
 // --lcm, --node, --log, --pace and the link timeouts.
 void link_options(const Args &a, sim::FlightConfig &fc) {
   fc.lcm_url = lcm_url(a.str("--lcm", "memq"));
   const bool memq = fc.lcm_url.rfind("memq://", 0) == 0;
   const std::string node = a.str("--node", memq ? "inproc" : "process");
-  if (node != "inproc" && node != "process")
-    throw UsageError("--node: \"" + node + "\" is not inproc or process");
+  if (node != "inproc" && node != "host" && node != "qemu" && node != "process")
+    throw UsageError("--node: \"" + node + "\" is not host (= inproc), qemu or process");
   if (memq && node == "process")
     throw UsageError("--node process needs --lcm udpm (memq:// does not leave the process)");
-  fc.in_process_node = node == "inproc";
+  fc.in_process_node = node != "process";
+  qemu_options(a, node == "qemu", fc);
   fc.log_path = a.str("--log", "");
   fc.pace = a.num("--pace", 0.0, 0.0, 1000.0);
   fc.connect_timeout_ms = static_cast<int>(a.integer("--connect-timeout-ms", 5000, 1, 600000));
@@ -344,7 +362,8 @@ std::set<std::string> flight_values_and(std::initializer_list<std::string> more)
 int main_run(int argc, char **argv, int first) {
   static const std::set<std::string> values =
       flight_values_and({"--policy", "--speed", "--lcm", "--log", "--node", "--connect-timeout-ms",
-                         "--setpoint-timeout-ms", "--pace", "--frames", "--video", "--faults"});
+                         "--setpoint-timeout-ms", "--pace", "--frames", "--video", "--faults",
+                         "--qemu-image", "--qemu-bin"});
   return cmd_run(Args(argc, argv, first, values, {"--drift", "--no-pictures", "--quiet"}));
 }
 

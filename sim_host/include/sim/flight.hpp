@@ -56,6 +56,10 @@ struct FlightConfig {
   CameraParams camera;
   DetectorConfig detector;  ///< the closed loop: camera frames -> detector -> STM32
   FaultSchedule faults;     ///< faults to inject (--faults FILE; empty = none)
+  /// Non-empty (--node qemu): the in-process node is this bare-metal image under QEMU
+  /// (qemu_node.hpp), not the host-compiled library.
+  std::string qemu_image;
+  std::string qemu_bin = "qemu-system-arm";  ///< --node qemu: the emulator (PATH lookup)
 };
 
 /// A target of the STM32's map at the end of the flight, against the room's objects.

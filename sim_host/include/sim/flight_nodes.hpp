@@ -33,7 +33,7 @@
 namespace sim {
 
 class FlightNode;
-class Stm32Node;
+class FirmwareView;
 class FaultInjector;
 
 /// Everything the nodes of one flight share. Built before the nodes, destroyed after them.
@@ -60,7 +60,8 @@ struct FlightContext {
   Metrics metrics;
   Camera camera;
   std::vector<std::unique_ptr<FlightNode>> nodes;  ///< in registration (= phase) order
-  Stm32Node *stm32 = nullptr;  ///< the in-process firmware (cfg.in_process_node), else null
+  /// The in-process firmware (cfg.in_process_node: Stm32Node, or QemuNode with --node qemu).
+  FirmwareView *stm32 = nullptr;
   /// The fault node (cfg.faults, faults_node.hpp), else null.
   FaultInjector *faults = nullptr;
   /// The channel the GAP8 side publishes its link chunks on (the fault node relays them).

@@ -17,6 +17,7 @@
 #include "explore/target_link.h"
 #include "explore/target_map.h"
 #include "sim/explore_api.hpp"
+#include "sim/firmware_view.hpp"
 #include "scout_lcm/link_bytes_t.hpp"
 #include "scout_lcm/mission_t.hpp"
 #include "scout_lcm/setpoint_t.hpp"
@@ -54,7 +55,7 @@ struct Stm32LinkStats {
   uint32_t gap8_stale_events = 0;
 };
 
-class Stm32Node {
+class Stm32Node : public FirmwareView {
  public:
   /// Subscribes to the link channels on `lcm` (which must outlive the node).
   explicit Stm32Node(lcm::LCM &lcm);
