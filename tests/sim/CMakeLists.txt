@@ -333,3 +333,46 @@ sim_expect_fail(faults_missing 2 "no-such.json: cannot open fault file"
 sim_expect_fail(faults_link_detector 2
                 "--faults .*link_silent.json: link faults need --detector oracle or cnn"
                 ${sim} run --faults ${fault_dir}/link_silent.json --out ${out}/fail)
+
+# Processor in the loop (docs/sim.md, "Processor in the loop"): the PIL messages, and missions
+# flown by the bare-metal image under qemu-system-arm (--node qemu) against the host node: the
+# same trajectory.csv and summary.json bytes. Skipped only when this build has no image.
+if(TARGET explore_pil)
+  scout_add_unit_test(sim_pil_msg SOURCES test_pil_msg.c LIBS explore_pil PLATFORMS host
+                      TIMEOUT 60)
+  set_tests_properties(sim_pil_msg PROPERTIES LABELS "unit;host;sim")
+endif()
+function(sim_pil name policy duration)
+  add_test(NAME sim_pil_${name}
+           COMMAND ${CMAKE_COMMAND} -DSIM=${sim} "-DIMAGE=${SCOUT_PIL_IMAGE}"
+                   -DROOM=${rooms}/paper.json -DPOLICY=${policy} -DSPEED=0.5 -DSEED=1
+                   -DDURATION=${duration} ${ARGN} -DOUT=${out}/pil_${name}
+                   -P ${here}/check_pil.cmake)
+  set_tests_properties(sim_pil_${name} PROPERTIES TIMEOUT 300 LABELS "sim"
+                                                  SKIP_REGULAR_EXPRESSION "PIL SKIPPED")
+endfunction()
+sim_pil(random_oracle random 15 -DDETECTOR=oracle)  # the GAP8 link and the target map too
+foreach(p wall spiral rotate frontier)
+  sim_pil(${p} ${p} 10)
+endforeach()
+# Faults through the bridge: a corrupted GAP8 link (the firmware's decoder counters) and a
+# restart of the STM32 (a second mission on the same image).
+sim_pil(link_corrupt random 15 -DDETECTOR=oracle -DFAULTS=${here}/faults/pil_link_corrupt.json)
+sim_pil(restart random 12 -DFAULTS=${here}/faults/pil_restart.json)
+if(SCOUT_PIL_IMAGE)
+  # A missing image or emulator, an emulator that dies, stalls or sends what is not a frame.
+  set(pil_run ${sim} run --room ${rooms}/paper.json --duration 2 --out ${out}/fail --node qemu)
+  sim_expect_fail(pil_no_image 1 "no processor-in-the-loop image at .*no-such.elf"
+                  ${pil_run} --qemu-image ${out}/no-such.elf)
+  sim_expect_fail(pil_no_qemu 1 "cannot run .*no-such-qemu: No such file or directory"
+                  ${pil_run} --qemu-bin ${out}/no-such-qemu)
+  # (a JSON file as the kernel: QEMU runs it and aborts with a lockup)
+  sim_expect_fail(pil_qemu_dies 1 "QEMU (exited with status|was killed by signal) .*while the bridge was waiting"
+                  ${pil_run} --qemu-image ${rooms}/paper.json)
+  sim_expect_fail(pil_stall 1 "sent no HELLO of the firmware's start within 300 ms \\(stalled\\)"
+                  ${pil_run} --qemu-bin ${here}/pil_stall.sh --connect-timeout-ms 300)
+  sim_expect_fail(pil_bad_bytes 1 "bad bytes from QEMU while waiting for the HELLO"
+                  ${pil_run} --qemu-bin ${here}/pil_chatter.sh)
+endif()
+sim_expect_fail(pil_image_option 2 "--qemu-image and --qemu-bin need --node qemu"
+                ${sim} run --qemu-image x.elf --out ${out}/fail)
