@@ -51,7 +51,7 @@ std::string exit_text(int status) {
   std::string what = "QEMU exited with status " + std::to_string(code);
   switch (code) {
     case PIL_EXIT_OK:
-      return what + " (the firmware quit)";
+      return what + " (QEMU was stopped from outside, or the firmware quit unasked)";
     case PIL_EXIT_HARDFAULT:
       return what + " (the firmware hit a HardFault)";
     case PIL_EXIT_FAULT:
