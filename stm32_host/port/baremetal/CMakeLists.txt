@@ -27,6 +27,14 @@ if(NOT SCOUT_ARM_GCC)
                  "built (scout-sim run --node qemu needs --qemu-image)")
   return()
 endif()
+# newlib-nano (libnewlib-arm-none-eabi) too: without it the nested build would fail the host's.
+execute_process(COMMAND ${SCOUT_ARM_GCC} -print-file-name=nano.specs
+                OUTPUT_VARIABLE nano_specs OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT IS_ABSOLUTE "${nano_specs}")
+  message(STATUS "baremetal: arm-none-eabi-gcc has no newlib-nano: the processor-in-the-loop "
+                 "image is not built (scout-sim run --node qemu needs --qemu-image)")
+  return()
+endif()
 include(ExternalProject)
 set(pil_dir ${CMAKE_BINARY_DIR}/pil-stm32)
 set(pil_image ${pil_dir}/stm32_host/port/baremetal/scout-pil.elf)
