@@ -314,7 +314,9 @@ scout_status_t pil_msg_encode(const pil_msg_t *msg, link_packet_t *pkt) {
 }
 
 static scout_status_t check_route(const link_packet_t *pkt, const pil_spec_t **spec) {
-  if (pkt->route.function != LINK_FUNC_TEST || pkt->length < 1u) {
+  // A length beyond the packet's array would read past it (and a link message's bytes past
+  // pil_link_t.data): refused like the link's own decoders do.
+  if (pkt->route.function != LINK_FUNC_TEST || pkt->length < 1u || pkt->length > LINK_MAX_DATA) {
     return SCOUT_ERR_FORMAT;
   }
   if (pkt->route.version != 0u) {
