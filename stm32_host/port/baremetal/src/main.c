@@ -38,26 +38,6 @@ static void send_hello(void) {
   send_msg(&m, NULL);
 }
 
-// One received byte; a complete frame is decoded and handled (or answered with an error).
-static void on_byte(uint8_t byte) {
-  static link_packet_t pkt;
-  static pil_msg_t msg;
-  const scout_status_t st = link_decoder_feed(&g_dec, byte, &pkt);
-  if (st == SCOUT_ERR_EMPTY) {
-    return;
-  }
-  if (st != SCOUT_OK) {
-    pil_fw_reject(&g_fw, st, 0u);
-    return;
-  }
-  const scout_status_t ds = pil_msg_decode(&pkt, &msg);
-  if (ds != SCOUT_OK) {
-    pil_fw_reject(&g_fw, ds, pkt.length > 0u ? pkt.data[0] : 0u);
-    return;
-  }
-  pil_fw_handle(&g_fw, &msg);
-}
-
 int main(void) {
   usart1_init(USART_PCLK_RESET_HZ, PIL_BAUD);
   (void)ring_init(&g_rx, g_rx_buf, RX_RING_BYTES);
@@ -66,7 +46,7 @@ int main(void) {
   pil_fw_init(&g_fw, send_msg, NULL);
   send_hello();  // the receiver is on: the simulator may send
   while (!g_fw.quit) {
-    on_byte(usart1_wait_byte(&g_rx));
+    pil_fw_feed(&g_fw, &g_dec, usart1_wait_byte(&g_rx));
   }
   return PIL_EXIT_OK;
 }

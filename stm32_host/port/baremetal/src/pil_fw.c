@@ -232,3 +232,22 @@ void pil_fw_reject(pil_fw_t *fw, scout_status_t status, uint8_t type) {
   m.u.error.type = type;
   send(fw, &m);
 }
+
+void pil_fw_feed(pil_fw_t *fw, link_decoder_t *dec, uint8_t byte) {
+  static link_packet_t pkt;
+  static pil_msg_t msg;
+  const scout_status_t st = link_decoder_feed(dec, byte, &pkt);
+  if (st == SCOUT_ERR_EMPTY) {
+    return;
+  }
+  if (st != SCOUT_OK) {
+    pil_fw_reject(fw, st, 0u);
+    return;
+  }
+  const scout_status_t ds = pil_msg_decode(&pkt, &msg);
+  if (ds != SCOUT_OK) {
+    pil_fw_reject(fw, ds, pkt.length > 0u ? pkt.data[0] : 0u);
+    return;
+  }
+  pil_fw_handle(fw, &msg);
+}

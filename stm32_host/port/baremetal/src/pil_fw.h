@@ -49,4 +49,9 @@ void pil_fw_handle(pil_fw_t *fw, const pil_msg_t *msg);
 /// Answers a frame that did not decode (PIL_MSG_ERROR with status and type byte).
 void pil_fw_reject(pil_fw_t *fw, scout_status_t status, uint8_t type);
 
+/// One byte from the simulator's serial line: fed to the link decoder `dec`; a complete frame is
+/// decoded and handled (pil_fw_handle), a bad frame or message answered (pil_fw_reject). Not
+/// reentrant (the decoded packet and message are static, off the image's stack).
+void pil_fw_feed(pil_fw_t *fw, link_decoder_t *dec, uint8_t byte);
+
 #endif
