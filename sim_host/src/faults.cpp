@@ -531,7 +531,7 @@ FaultSchedule faults_parse(const std::string &json_text, const std::string &sour
   json root;
   try {
     root = json::parse(json_text);
-  } catch (const json::parse_error &e) {
+  } catch (const json::exception &e) {  // parse_error, and out_of_range for 1e999
     throw FaultFileError(source + ": invalid JSON: " + e.what());
   }
   return Parser(source).schedule(root);

@@ -509,7 +509,7 @@ Room room_parse(const std::string &json_text, const std::string &source) {
   json doc;
   try {
     doc = json::parse(json_text);
-  } catch (const json::parse_error &e) {
+  } catch (const json::exception &e) {  // parse_error, and out_of_range for 1e999
     throw RoomError(source + ": invalid JSON: " + e.what());
   }
   RoomReader r(source);
