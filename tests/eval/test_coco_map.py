@@ -10,8 +10,9 @@ COCOeval's to three decimals (|difference| < 5e-4; the largest difference is pri
 perturbed detections with random scores (misses, duplicates, wrong classes, false positives,
 crowd boxes, three sizes, images without boxes, a category without ground truth), the same with
 scores on a 1/256 grid (ties), a perfect detector (1.0), no detections (0.0), a flood of false
-positives (more than 100 per image and class). Then hand-computed cases, the command line and
-the input checks. pycocotools missing is a failure, not a skip.
+positives (more than 100 per image and class), boxes under 16 px made ignore regions
+(coco_map.ignore_short, --min-height). Then hand-computed cases (with and without the ignore
+rule), the command line and the input checks. pycocotools missing is a failure, not a skip.
 """
 import contextlib
 import copy
@@ -169,6 +170,21 @@ def pycocotools_cases():
                  "annotations": [a for a in gt["annotations"] if a["category_id"] == 1]}
     compare("tin_can and cup without ground truth", one_class, perturbed(rng, one_class),
             {("tin_can", "ap"): None, ("cup", "ap50"): None})
+    ignore_rule_cases(rng, gt)
+
+
+def ignore_rule_cases(rng, gt):
+    """Boxes under 16 px made crowd boxes: still equal to COCOeval on the marked set."""
+    short, marked = coco_map.ignore_short(gt, 16)
+    n_short = sum(1 for a in gt["annotations"] if a["bbox"][3] < 16 and not a["iscrowd"])
+    check(marked == n_short > 10 and sum(a["iscrowd"] for a in short["annotations"]) > marked
+          and not any(a.get("iscrowd") for a in gt["annotations"] if a["bbox"][3] < 16 and not a["iscrowd"]),
+          "ignore_short(16): %d boxes marked crowd, the input left as it was" % marked)
+    dets = perturbed(rng, gt)
+    plain_m = compare("perturbed, no ignore rule", gt, dets)
+    short_m = compare("perturbed, boxes under 16 px ignored (--min-height 16)", short, dets)
+    check(abs(short_m["ap"] - plain_m["ap"]) > 1e-3, "the ignore rule changes AP (%.3f -> %.3f)"
+          % (plain_m["ap"], short_m["ap"]))
 
 
 def near(a, b):
@@ -199,6 +215,29 @@ def hand_cases():
     m = coco_map.evaluate(coco_map.GroundTruth(doc), [det(2, [0, 0, 20, 20], 0.95), det(2, [50, 50, 20, 20], 0.95),
                                                       det(1, [10, 10, 40, 40], 0.8)])
     check(near(m["ap"], 1.0), "detections inside a crowd box ignored: AP 1.0 (%s)" % m["ap"])
+    short_box_cases(det)
+
+
+def short_box_cases(det):
+    """A 40 px box found, a 10 px box found, a 10 px box missed, a false positive below both."""
+    doc = {"images": [{"id": 1, "width": 100, "height": 100}], "categories": CATEGORIES[:1],
+           "annotations": [{"id": 1, "image_id": 1, "category_id": 1, "bbox": [10, 10, 20, 40]},
+                           {"id": 2, "image_id": 1, "category_id": 1, "bbox": [60, 10, 5, 10]},
+                           {"id": 3, "image_id": 1, "category_id": 1, "bbox": [60, 60, 5, 10]}]}
+    dets = [det(1, [10, 10, 20, 40], 0.9), det(1, [60, 10, 5, 10], 0.8), det(1, [0, 70, 20, 20], 0.7)]
+    # All three count: recall 1/3, 2/3 at precision 1, then a FP: precision 1 up to recall 2/3
+    # (67 of the 101 recall points), 0 beyond.
+    m = coco_map.evaluate(coco_map.GroundTruth(doc), dets)
+    check(near(m["ap"], 67 / 101) and near(m["ap50"], 67 / 101),
+          "no ignore rule: AP = AP@.5 = 67/101 (%s)" % m["ap"])
+    # --min-height 16: only the 40 px box counts; the detection on a 10 px box is neither TP nor
+    # FP, the missed one costs nothing: recall 1 at precision 1, then the FP.
+    short, marked = coco_map.ignore_short(doc, 16)
+    m = coco_map.evaluate(coco_map.GroundTruth(short), dets)
+    check(marked == 2 and near(m["ap"], 1.0) and m["per_class"]["bottle"]["gt"] == 3,
+          "--min-height 16: 2 boxes ignored, AP 1.0 (%s)" % m["ap"])
+    short, marked = coco_map.ignore_short(doc, 10)
+    check(marked == 0, "--min-height 10: a 10 px box is not shorter than 10 px (none ignored)")
 
 
 def cli_and_errors(tmp):
@@ -239,6 +278,12 @@ def cli_and_errors(tmp):
         check(False, "an image id given twice refused")
     except coco_map.CocoInputError as e:
         check("image id 0 appears more than once" in str(e), "image id twice refused: %s" % e)
+    out16 = os.path.join(tmp, "m16.json")
+    r = subprocess.run([sys.executable, tool, ann, res, "--json", out16, "--min-height", "16"],
+                       capture_output=True, text=True)
+    want = coco_map.evaluate(coco_map.GroundTruth(coco_map.ignore_short(doc, 16)[0]), dets)["ap"]
+    check(r.returncode == 0 and abs(json.load(open(out16))["ap"] - want) < 1e-12,
+          "CLI --min-height 16: the metrics of ignore_short(16)")
     r = subprocess.run([sys.executable, tool, ann, os.path.join(tmp, "missing.json")], capture_output=True, text=True)
     check(r.returncode != 0 and "missing.json" in r.stderr, "CLI: a missing file fails with its name")
 

@@ -15,6 +15,10 @@ tflite, flatbuffers and pycocotools: tools/nn/requirements-runtime.txt).
   boxes within 0.05 px) and the same mAP; the JSON report has every documented field; the
   saved detections scored by coco_map.py's command line give the report's figures; XNNPACK
   and per-class NMS run;
+- the ignore rule (--min-height): hand-made detections on a hand-made set through
+  evaluate.py's own scoring give AP 67/101 without it and 1.0 with it (a detection on a short
+  box neither TP nor FP, a missed short box no lost recall); on the rendered set the report
+  counts the ignored boxes and carries both protocols;
 - a model file that keeps 10 detections says so; a frame size that is not the model's, a
   missing model and no back-end at all fail with a message.
 """
@@ -124,6 +128,69 @@ def oracle_check(data_dir):
           "ground truth through the coder and NMS: AP@.5 %.4f, AP %.4f (1)" % (m["ap50"], m["ap"]))
 
 
+class FixedBackend:
+    """A back-end that returns given detections, image by image (id order)."""
+    name = "fixed"
+    source = "hand-made"
+    info = {}
+
+    def __init__(self, per_image):
+        self.per_image = iter(per_image)
+
+    def __call__(self, img):
+        return next(self.per_image)
+
+
+def min_height_hand_check(tmp):
+    """Image 1: a 40 px box found, a 10 px box found, a 10 px box missed; image 2: a false
+    positive scored below both detections. Boxes in pixels of 320x240 frames."""
+    data_dir = os.path.join(tmp, "hand")
+    os.makedirs(data_dir)
+    for i in (1, 2):
+        frames.write_pgm(os.path.join(data_dir, "%d.pgm" % i), np.zeros((240, 320), np.uint8))
+    boxes = [[10, 10, 20, 40], [60, 10, 5, 10], [60, 60, 5, 10]]
+    doc = {"images": [{"id": i, "file_name": "%d.pgm" % i, "width": 320, "height": 240} for i in (1, 2)],
+           "categories": [{"id": 1, "name": "bottle"}, {"id": 2, "name": "tin_can"}],
+           "annotations": [{"id": k + 1, "image_id": 1, "category_id": 1, "bbox": b, "area": b[2] * b[3],
+                            "iscrowd": 0} for k, b in enumerate(boxes)]}
+    json.dump(doc, open(os.path.join(data_dir, "annotations.json"), "w"))
+
+    def det(anchor, score, b):
+        x, y, w, h = b
+        return (anchor, 0, score, y / 240, x / 320, (y + h) / 240, (x + w) / 320)
+    dets = [[det(0, 0.9, boxes[0]), det(1, 0.8, boxes[1])], [det(2, 0.7, [100, 100, 30, 30])]]
+    want = {0: 67 / 101, 16: 1.0}
+    for mh in (0, 16):
+        data = evaluate.Dataset(data_dir, None, None, 0, mh)
+        entry, _, _ = evaluate.run_backend(FixedBackend(dets), data, False)
+        m = entry["metrics"]
+        ok = abs(m["ap50"] - want[mh]) < 1e-9 and abs(m["ap"] - want[mh]) < 1e-9 and data.ignored == (2 if mh else 0)
+        if mh:
+            plain = entry["metrics_all_boxes"]
+            ok = ok and abs(plain["ap50"] - want[0]) < 1e-9
+        else:
+            ok = ok and "metrics_all_boxes" not in entry
+        check(ok, "hand-made set, --min-height %d: AP = AP@.5 = %.4f (expected %.4f), %d boxes ignored"
+              % (mh, m["ap50"], want[mh], data.ignored))
+
+
+def min_height_cli_check(data, tfl, tmp):
+    doc = json.load(open(os.path.join(data, "annotations.json")))
+    first = sorted(im["id"] for im in doc["images"])[:4]
+    short = sum(1 for a in doc["annotations"] if a["image_id"] in first and a["bbox"][3] < 16)
+    out = os.path.join(tmp, "mh.json")
+    p = run([sys.executable, EVAL, "--data", data, "--limit", "4", "--tflite", tfl, "--min-height", "16", "--out", out])
+    r = json.load(open(out)) if p.returncode == 0 else {}
+    e = r.get("backends", [{}])[0]
+    check(p.returncode == 0 and r["min_height"] == 16 and r["ignored_boxes"] == short and
+          "metrics_all_boxes" in e and "boxes under 16 px ignored (%d of" % short in p.stdout and
+          "all boxes (plain COCO)" in p.stdout,
+          "evaluate.py --min-height 16: %d boxes ignored, both protocols in the report%s"
+          % (short, "" if p.returncode == 0 else ": " + p.stderr))
+    p = run([sys.executable, EVAL, "--data", data, "--tflite", tfl, "--min-height", "-1"])
+    check(p.returncode == 2 and "--min-height >= 0" in p.stderr, "a negative --min-height is refused")
+
+
 def structure_checks(r, n_images):
     names = [e["backend"] for e in r["backends"]]
     check(names == ["tflite-int8", "engine"] and r["images"] == n_images, "report: backends %s, %d images" % (names, r["images"]))
@@ -176,6 +243,7 @@ def error_checks(data_dir, tmp, model10):
 def main():
     with tempfile.TemporaryDirectory() as tmp:
         frame_checks(tmp)
+        min_height_hand_check(tmp)
         data = os.path.join(tmp, "data")
         p = run([SIM, "dataset", "--rooms", os.path.join(ROOT, "rooms", "paper.json"), "--n", "16", "--seed", "3", "--out", data])
         check(p.returncode == 0, "scout-sim dataset: %s" % (p.stdout + p.stderr).strip())
@@ -201,6 +269,7 @@ def main():
         st = r["backends"][0]["settings"]
         check(r["images"] == 3 and st.get("nms") == "per-class" and st.get("kernels") == "default",
               "TFLite default kernels, per-class NMS, --limit 3%s" % ("" if p.returncode == 0 else ": " + p.stderr))
+        min_height_cli_check(data, tfl, tmp)
         error_checks(data, tmp, model10)
     print("%d failure(s)" % failures)
     sys.exit(1 if failures else 0)

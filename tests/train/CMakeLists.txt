@@ -8,7 +8,7 @@ endif()
 if(EXISTS ${SCOUT_VENV_PYTHON} AND tf_missing EQUAL 0)
   add_test(NAME train_tools COMMAND ${SCOUT_VENV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_train.py
                                     $<TARGET_FILE:scout-nn> ${SCOUT_ROOT})
-  set_tests_properties(train_tools PROPERTIES TIMEOUT 900 LABELS "train")
+  set_tests_properties(train_tools PROPERTIES TIMEOUT 1800 LABELS "train")
 else()
   message(STATUS "train: TensorFlow not in build/venv: train_tools not registered")
 endif()

@@ -2,7 +2,9 @@
 """End-to-end checks of tools/train on a small data set made here (48x64 frames, width 0.25):
 the data-set check refuses bad sets before training with the file and entry at fault, a run
 trains, checkpoints and resumes, refuses another configuration in its folder, and its export
-imports into the scout format and runs in scout-nn with class names.
+imports into the scout format and runs in scout-nn with class names. The ignore rule
+(--min-height, crowd boxes): an ignored box makes no positive and no background anchor and no
+loss, a real box beside it is unaffected, and a run whose every box is ignored has no box loss.
 
   test_train.py SCOUT_NN REPO_ROOT
 """
@@ -125,7 +127,34 @@ def test_train_resume(tmp, good):
     check([x["steps_run"] for x in runs] == [4, 2], "runs.json: 4 then 2 steps")
     r = run(train_args(good, out, extra=["--lr", "0.01"]))
     check(r.returncode != 0 and "other settings" in r.stderr, "other settings refused")
+    r = run(train_args(good, out, steps=8))
+    check(r.returncode != 0 and "only be given before the end of the warm-up" in r.stderr,
+          "--steps changed after the warm-up refused")
     return out
+
+
+def test_new_steps_in_warmup(tmp, good):
+    """Stopped at step 2 (the end of the 2-step warm-up), a run may go on with other --steps."""
+    out = os.path.join(tmp, "run_steps")
+    r = run(train_args(good, out, steps=2))
+    r2 = run(train_args(good, out, steps=4))
+    check(r.returncode == 0 and r2.returncode == 0 and "--steps 2 -> 4 at step 2" in r2.stdout and
+          "step     4/4" in r2.stdout, "--steps 2 -> 4 at the end of the warm-up (rc %d, %d) %s"
+          % (r.returncode, r2.returncode, r2.stderr[-300:]))
+    cfg = json.load(open(os.path.join(out, "config.json")))["config"]
+    check(cfg["steps"] == 4, "config.json says 4 steps")
+    # A run stopped at step 2 of 6 gives its weights with --save-weights (no training).
+    os.remove(os.path.join(out, "model.weights.h5"))
+    r = run(train_args(good, out, steps=6, extra=["--save-weights"]))
+    check(r.returncode != 0 and "other settings" in r.stderr, "--save-weights with other settings refused")
+    stopped = os.path.join(tmp, "run_stopped")
+    shutil.copytree(out, stopped)
+    with open(os.path.join(stopped, "ckpt", "checkpoint"), "w") as f:
+        f.write('model_checkpoint_path: "ckpt-2"\nall_model_checkpoint_paths: "ckpt-2"\n')
+    r = run(train_args(good, stopped, steps=4, extra=["--save-weights"]))
+    check(r.returncode == 0 and "weights of step 2 of 4 written" in r.stdout and
+          os.path.exists(os.path.join(stopped, "model.weights.h5")),
+          "--save-weights: a stopped run's weights (rc %d) %s" % (r.returncode, r.stderr[-300:]))
 
 
 def test_export(tmp, good, out):
@@ -148,13 +177,89 @@ def test_export(tmp, good, out):
           "detections carry class names")
 
 
+def test_ignore_targets():
+    """ssd_targets.encode / ssd_loss with ignore regions, on hand-made anchors."""
+    sys.path.insert(0, os.path.join(ROOT, "tools", "train"))
+    import tensorflow as tf
+    import ssd_targets
+    import train as trainer
+    anchors = np.array([[0.5, 0.5, 0.2, 0.2], [0.1, 0.1, 0.1, 0.1], [0.8, 0.8, 0.1, 0.1],
+                        [0.5, 0.52, 0.2, 0.2], [0.12, 0.1, 0.1, 0.1]], np.float32)
+    # A 0.2-high box (48 px of 240) on anchors 0 and 3, a 0.08-high one (19 px) on anchors 1, 4.
+    boxes = tf.constant([[0.4, 0.4, 0.6, 0.6], [0.06, 0.06, 0.14, 0.14]], tf.float32)
+    labels = tf.constant([1, 2])
+    _, cls, pos, w = ssd_targets.encode(anchors, boxes, labels, 2)
+    check(list(pos.numpy()) == [1, 1, 0, 1, 1] and list(w.numpy()) == [1] * 5 and
+          list(cls.numpy().argmax(1)) == [1, 2, 0, 1, 2], "no ignore: anchors 0, 3 -> class 1, 1, 4 -> 2")
+    for mh, want_pos, want_w in ((20, [1, 0, 0, 1, 0], [1, 0, 1, 1, 0]),
+                                 (19, [1, 1, 0, 1, 1], [1] * 5),
+                                 (50, [0, 0, 0, 0, 0], [0, 0, 1, 0, 0])):
+        ign = trainer.ignore_mask(boxes, labels, 240, mh)
+        t_box, cls, pos, w = ssd_targets.encode(anchors, boxes, labels, 2, ign)
+        check(list(pos.numpy()) == want_pos and list(w.numpy()) == want_w and
+              not np.any(t_box.numpy()[np.asarray(want_pos) == 0]),
+              "--min-height %d: positives %s, classification weights %s, no box target off them"
+              % (mh, pos.numpy().astype(int).tolist(), w.numpy().astype(int).tolist()))
+    ign = trainer.ignore_mask(boxes, tf.constant([1, -2]), 240, 0)
+    _, _, pos, w = ssd_targets.encode(anchors, boxes, labels, 2, ign)
+    check(list(w.numpy()) == [1, 0, 1, 1, 0] and list(pos.numpy()) == [1, 0, 0, 1, 0],
+          "a crowd box (negative label) is an ignore region without --min-height")
+    # A tiny box's forced anchor never steals one that a real box matches at IoU >= 0.5.
+    tiny = tf.constant([[0.4, 0.4, 0.6, 0.6], [0.49, 0.49, 0.51, 0.51]], tf.float32)
+    _, _, pos, w = ssd_targets.encode(anchors, tiny, labels, 2, tf.constant([False, True]))
+    check(list(pos.numpy()) == [1, 0, 0, 1, 0] and list(w.numpy()) == [1] * 5,
+          "an ignore region inside a real box takes none of its anchors")
+    # The loss does not see the ignored anchors: any scores there give the same loss.
+    ign = trainer.ignore_mask(boxes, labels, 240, 20)
+    t_box, cls, pos, w = (v[None] for v in ssd_targets.encode(anchors, boxes, labels, 2, ign))
+    pred_box = tf.zeros([1, 5, 4])
+    for mode in ("focal", "hnm"):
+        losses = []
+        for p_obj in (0.01, 0.99):
+            sc = np.full((1, 5, 3), 0.3, np.float32)
+            sc[0, [1, 4]] = [1 - p_obj, p_obj, p_obj]
+            losses.append(float(ssd_targets.ssd_loss(pred_box, tf.constant(sc), t_box, cls, pos, mode,
+                                                     cls_weight=w)[0]))
+        check(abs(losses[0] - losses[1]) < 1e-6, "%s loss: the scores of ignored anchors do not "
+              "count (%.5f, %.5f)" % (mode, losses[0], losses[1]))
+
+
+def test_crowd_and_min_height_run(tmp, good):
+    """A crowd box stays in the set as an ignore region; with --min-height 47 every box (24 and
+    12 px high, at most 40 px after the 0.6 zoom-in) is ignored: the box loss is 0, and the
+    folder refuses another --min-height."""
+    crowd = os.path.join(tmp, "crowd")
+    bad_copy(good, crowd, lambda d, f: d["annotations"][0].update(iscrowd=1))
+    sys.path.insert(0, os.path.join(ROOT, "tools", "train"))
+    import coco_data
+    st = coco_data.CocoSet(crowd, ["bottle", "tin_can"], {}, (H, W)).stats()
+    check(st["boxes"] == 23 and st["crowd"] == 1, "crowd box kept as an ignore region: %s" % st)
+    out = os.path.join(tmp, "run_mh")
+    r = run(train_args(crowd, out, steps=2, extra=["--min-height", "47"]))
+    check(r.returncode == 0 and "are ignore regions" in r.stdout,
+          "train --min-height 47 (rc %d) %s" % (r.returncode, r.stderr[-400:]))
+    log = open(os.path.join(out, "train_log.csv")).read().splitlines() if r.returncode == 0 else []
+    box = [float(row.split(",")[3]) for row in log[1:]]
+    cls = [float(row.split(",")[2]) for row in log[1:]]
+    check(box == [0.0] and cls and cls[0] > 0, "every box ignored: box loss %s, class loss %s" % (box, cls))
+    cfg = json.load(open(os.path.join(out, "config.json")))["config"] if r.returncode == 0 else {}
+    check(cfg.get("min_height") == 47.0, "config.json records min_height 47")
+    r = run(train_args(crowd, out, steps=2, extra=["--min-height", "16"]))
+    check(r.returncode != 0 and "min_height 47.0 -> 16.0" in r.stderr, "another --min-height refused")
+    r = run(train_args(crowd, out, steps=2, extra=["--min-height", "48"]))
+    check(r.returncode == 2 and "--min-height must be in" in r.stderr, "--min-height >= frame height refused")
+
+
 def main():
     tmp = tempfile.mkdtemp(prefix="scout_train_")
     try:
         good = os.path.join(tmp, "good")
         make_set(good, 12, 5)
         test_bad_sets(tmp, good)
+        test_ignore_targets()
+        test_crowd_and_min_height_run(tmp, good)
         out = test_train_resume(tmp, good)
+        test_new_steps_in_warmup(tmp, good)
         test_export(tmp, good, out)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)

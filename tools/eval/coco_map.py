@@ -2,6 +2,7 @@
 """COCO bounding-box mAP of a detections list against COCO annotations (numpy only).
 
   python3 tools/eval/coco_map.py annotations.json detections.json [--json out.json]
+          [--min-height PX]
 
 Written from the COCO detection evaluation definition (cocodataset.org/#detection-eval), with
 the rules of its reference evaluator for boxes:
@@ -21,6 +22,10 @@ the rules of its reference evaluator for boxes:
   non-increasing from the right and read at the first detection reaching each recall point
   (0 past the last). AP is the mean over the 101 points; categories without a counted
   ground-truth box have no AP (None) and are left out of the means.
+
+Ignore rule (--min-height PX, the Caltech "reasonable" / KITTI protocols for objects too small
+to detect): ground-truth boxes shorter than PX pixels become crowd boxes, so that a detection on
+one is neither a true nor a false positive and missing it costs no recall (`ignore_short`).
 
 Detections: [{"image_id", "category_id", "bbox": [x, y, w, h], "score"}] (COCO results
 format), pixels of the annotated image. Every image_id must be an annotated image and every
@@ -97,13 +102,31 @@ class GroundTruth:
                                "crowd": np.array([x[2] for x in r], dtype=bool)}
 
     @classmethod
-    def load(cls, path):
+    def load(cls, path, min_height=0.0):
         try:
             with open(path) as f:
                 doc = json.load(f)
         except (OSError, ValueError) as e:
             raise CocoInputError("%s: %s" % (path, e)) from None
-        return cls(doc, path)
+        if not isinstance(doc, dict):
+            raise CocoInputError("%s: not a COCO annotation object" % path)
+        return cls(ignore_short(doc, min_height)[0], path)
+
+
+def ignore_short(doc, min_height):
+    """A copy of a COCO annotation object whose boxes shorter than min_height pixels are crowd
+    boxes (iscrowd 1: ignore regions), and how many it marked (crowd ones already excluded)."""
+    if not min_height or min_height <= 0:
+        return doc, 0
+    out, marked = dict(doc, annotations=[]), 0
+    for a in doc.get("annotations", []):
+        b = a.get("bbox") if isinstance(a, dict) else None
+        if isinstance(b, (list, tuple)) and len(b) == 4 and not a.get("iscrowd", 0) and \
+                isinstance(b[3], (int, float)) and b[3] < min_height:
+            a = dict(a, iscrowd=1)
+            marked += 1
+        out["annotations"].append(a)
+    return out, marked
 
 
 def group_detections(gt, detections, name="detections"):
@@ -297,11 +320,15 @@ def main(argv=None):
     ap.add_argument("--max-detections", type=int, default=MAX_DETECTIONS,
                     help="detections per image and category (COCO: 100)")
     ap.add_argument("--json", help="write the metrics to this file")
+    ap.add_argument("--min-height", type=float, default=0.0, metavar="PX",
+                    help="ground-truth boxes shorter than PX pixels are ignored (crowd); 0 = off")
     a = ap.parse_args(argv)
     if a.max_detections < 1:
         ap.error("--max-detections must be >= 1")
+    if a.min_height < 0:
+        ap.error("--min-height must be >= 0")
     try:
-        gt = GroundTruth.load(a.annotations)
+        gt = GroundTruth.load(a.annotations, a.min_height)
         try:
             with open(a.detections) as f:
                 dets = json.load(f)

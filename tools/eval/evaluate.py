@@ -7,7 +7,7 @@
           [--model M.bin [--scout-nn PATH]]            our engine (scout-nn run per image)
           [--score-threshold 0.01] [--iou-threshold 0.5] [--max-detections 100]
           [--nms fast|per-class] [--classes bottle,tin_can] [--limit N]
-          [--out eval.json] [--save-detections DIR]
+          [--min-height PX] [--out eval.json] [--save-detections DIR]
 
 Every image (8-bit grayscale, the model's input size) becomes the network input as the engine
 makes it (docs/detector.md): the gray frame in every channel, p / 127.5 - 1 (float), quantized
@@ -21,6 +21,12 @@ model file (tools/nn/import_tflite.py --max-detections 100 --score-threshold 0.0
 evaluation; the default file keeps 10), then the same threshold and top-k as the others.
 Boxes are clipped to the image and scored with coco_map.py (COCO rules, 100 detections per
 image). Model class k is the k-th category of the annotations by id unless --classes names them.
+
+--min-height PX applies the ignore rule for objects too small to detect (the Caltech
+"reasonable" / KITTI protocols; train.py --min-height is its training side): ground-truth boxes
+shorter than PX pixels become crowd boxes (coco_map.ignore_short), so a detection on one is
+neither a true nor a false positive and missing one costs no recall. The report's `metrics` are
+then the figures under the rule and `metrics_all_boxes` the plain COCO ones (both printed).
 
 Prints per back-end AP@[.5:.95], AP@.5, AP@.75, each class's AP@.5, detections per image and
 images/s (inference and post-processing; the engine's includes starting scout-nn and loading
@@ -56,14 +62,9 @@ class EvalError(RuntimeError):
 class Dataset:
     """The annotated images (id order, up to `limit`) and the model class -> category map."""
 
-    def __init__(self, data_dir, ann_path, classes, limit):
+    def __init__(self, data_dir, ann_path, classes, limit, min_height=0.0):
         ann_path = ann_path or os.path.join(data_dir, "annotations.json")
-        try:
-            with open(ann_path) as f:
-                doc = json.load(f)
-            self.gt = coco_map.GroundTruth(doc, ann_path)
-        except (OSError, ValueError) as e:
-            raise EvalError(str(e)) from None
+        doc = self._read(ann_path)
         self.ann_path = ann_path
         files = {int(im["id"]): im for im in doc.get("images", [])}
         ids = self.gt.images[:limit] if limit else self.gt.images
@@ -72,12 +73,30 @@ class Dataset:
             doc = dict(doc, images=[files[i] for i in ids],
                        annotations=[a for a in doc.get("annotations", []) if int(a["image_id"]) in keep])
             self.gt = coco_map.GroundTruth(doc, ann_path)
+        # The plain COCO ground truth, and the one with the ignore rule (the same without it).
+        self.gt_all = self.gt
+        if min_height > 0:
+            self.gt = coco_map.GroundTruth(coco_map.ignore_short(doc, min_height)[0], ann_path)
         self.images = []
         for i in ids:
             if "file_name" not in files[i]:
                 raise EvalError("%s: image %d has no file_name" % (ann_path, i))
             self.images.append((i, os.path.join(data_dir, files[i]["file_name"])))
         self.categories = self._class_map(classes)
+        self.ignored = sum(int(v["crowd"].sum()) for v in self.gt.boxes.values()) - \
+            sum(int(v["crowd"].sum()) for v in self.gt_all.boxes.values())
+        self.boxes = sum(len(v["crowd"]) for v in self.gt.boxes.values())
+
+    def _read(self, ann_path):
+        try:
+            with open(ann_path) as f:
+                doc = json.load(f)
+            if not isinstance(doc, dict):
+                raise ValueError("%s: not a COCO annotation object" % ann_path)
+            self.gt = coco_map.GroundTruth(doc, ann_path)
+        except (OSError, ValueError) as e:
+            raise EvalError(str(e)) from None
+        return doc
 
     def _class_map(self, classes):
         by_name = {n: c for c, n in self.gt.categories.items()}
@@ -281,11 +300,14 @@ def run_backend(backend, data, progress):
             print("\r%s: %d/%d images" % (backend.name, k + 1, len(data.images)), end="", file=sys.stderr, flush=True)
     if progress:
         print(file=sys.stderr)
-    metrics = coco_map.evaluate(data.gt, coco_map.group_detections(data.gt, results, backend.name))
+    grouped = coco_map.group_detections(data.gt, results, backend.name)
+    metrics = coco_map.evaluate(data.gt, grouped)
     n = len(data.images)
     entry = {"backend": backend.name, "model": backend.source, "settings": backend.info, "metrics": metrics,
              "detections": len(results), "detections_per_image": len(results) / n if n else 0.0,
              "seconds": busy, "images_per_s": n / busy if busy > 0 else None}
+    if data.gt_all is not data.gt:
+        entry["metrics_all_boxes"] = coco_map.evaluate(data.gt_all, grouped)
     if getattr(backend, "labels", None):
         entry["labels"] = [backend.labels.get(k) for k in range(len(data.categories))]
     return entry, results, per_image
@@ -315,14 +337,22 @@ def format_report(report, categories):
     names = [report["categories"][str(c)] for c in categories]
     head = "%-12s %11s %6s %7s " % ("backend", "AP@[.5:.95]", "AP@.5", "AP@.75")
     head += " ".join("%12s" % ("AP@.5 " + n[:6]) for n in names) + " %8s %9s" % ("dets/img", "images/s")
-    lines = ["%d images, %s" % (report["images"], report["annotations"]), head]
-    for e in report["backends"]:
-        m = e["metrics"]
-        row = "%-12s %11s %6s %7s " % (e["backend"], coco_map.fmt(m["ap"]), coco_map.fmt(m["ap50"]), coco_map.fmt(m["ap75"]))
-        row += " ".join("%12s" % coco_map.fmt(m["per_class"][n]["ap50"]) for n in names)
-        ips = e["images_per_s"]
-        row += " %8.1f %9s" % (e["detections_per_image"], "-" if ips is None else "%.2f" % ips)
-        lines.append(row)
+    lines = ["%d images, %s" % (report["images"], report["annotations"])]
+    tables = [("metrics", None)]
+    if report.get("min_height"):
+        tables = [("metrics_all_boxes", "all boxes (plain COCO):"),
+                  ("metrics", "--min-height %g: boxes under %g px ignored (%d of %d ground-truth boxes):" %
+                   (report["min_height"], report["min_height"], report["ignored_boxes"],
+                    report["ground_truth_boxes"]))]
+    for key, title in tables:
+        lines += ([title] if title else []) + [head]
+        for e in report["backends"]:
+            m = e[key]
+            row = "%-12s %11s %6s %7s " % (e["backend"], coco_map.fmt(m["ap"]), coco_map.fmt(m["ap50"]), coco_map.fmt(m["ap75"]))
+            row += " ".join("%12s" % coco_map.fmt(m["per_class"][n]["ap50"]) for n in names)
+            ips = e["images_per_s"]
+            row += " %8.1f %9s" % (e["detections_per_image"], "-" if ips is None else "%.2f" % ips)
+            lines.append(row)
     for g in report["agreement"]:
         lines.append("%s vs %s: %d detections in common (same image, anchor, class), %d / %d only in one; "
                      "max |score diff| %.2g, max box diff %.3g px" %
@@ -352,6 +382,8 @@ def parse_args(argv):
                     help="NMS of the Keras and TFLite back-ends (the engine's is fast)")
     ap.add_argument("--classes", help="category names of the model's classes, in class order")
     ap.add_argument("--limit", type=int, default=0, help="only the first N images (by id)")
+    ap.add_argument("--min-height", type=float, default=0.0, metavar="PX",
+                    help="ground-truth boxes shorter than PX pixels are ignore regions (crowd); 0 = off")
     ap.add_argument("--out", help="write the report as JSON")
     ap.add_argument("--save-detections", metavar="DIR", help="write each back-end's COCO results to DIR/<backend>.json")
     ap.add_argument("--quiet", action="store_true", help="no progress line")
@@ -365,19 +397,22 @@ def parse_args(argv):
     except ValueError:
         ap.error("--input must be HxW, e.g. 240x320")
     if not (0 <= a.score_threshold <= 1 and 0 <= a.iou_threshold <= 1 and a.max_detections >= 1
-            and 1 <= a.threads <= 8 and a.limit >= 0):
-        ap.error("--score-threshold and --iou-threshold in [0, 1], --max-detections >= 1, --threads 1..8, --limit >= 0")
+            and 1 <= a.threads <= 8 and a.limit >= 0 and a.min_height >= 0):
+        ap.error("--score-threshold and --iou-threshold in [0, 1], --max-detections >= 1, --threads 1..8, "
+                 "--limit >= 0, --min-height >= 0")
     return a
 
 
 def evaluate(a):
-    data = Dataset(a.data, a.annotations, a.classes, a.limit)
+    data = Dataset(a.data, a.annotations, a.classes, a.limit, a.min_height)
     post = Post(a)
     kinds = [(a.keras_weights, KerasBackend), (a.tflite, TFLiteBackend), (a.model, EngineBackend)]
     backends = [cls(a, len(data.categories), post) for given, cls in kinds if given]
     report = {"data": a.data, "annotations": data.ann_path, "images": len(data.images),
               "categories": {str(c): n for c, n in sorted(data.gt.categories.items())},
-              "class_to_category": data.categories, "backends": [], "agreement": []}
+              "class_to_category": data.categories, "min_height": a.min_height,
+              "ground_truth_boxes": data.boxes, "ignored_boxes": data.ignored,
+              "backends": [], "agreement": []}
     runs = []
     for b in backends:
         entry, results, per_image = run_backend(b, data, not a.quiet and sys.stderr.isatty())

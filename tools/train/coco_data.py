@@ -136,13 +136,13 @@ def _collect_boxes(doc, images, cat_to_class, size, problems):
         if err:
             problems.append(err)
             continue
-        if a.get("iscrowd", 0):
-            continue
         x, y, w, h = (float(v) for v in a["bbox"])
-        # Normalised [ymin, xmin, ymax, xmax] clipped to the image, and the model class.
+        # Normalised [ymin, xmin, ymax, xmax] clipped to the image, and the model class
+        # (negated for a crowd box: an ignore region in training, ssd_targets.encode).
+        cls = cat_to_class[a["category_id"]]
         boxes[a["image_id"]].append((max(y, 0) / size[0], max(x, 0) / size[1],
                                      min(y + h, size[0]) / size[0], min(x + w, size[1]) / size[1],
-                                     cat_to_class[a["category_id"]]))
+                                     -cls if a.get("iscrowd", 0) else cls))
     return boxes
 
 
@@ -179,7 +179,8 @@ def read_gray(path):
 
 
 class CocoSet:
-    """A validated data set: ids, image paths and normalised boxes per image."""
+    """A validated data set: ids, image paths and boxes per image ([n, 5] float32: normalised
+    ymin, xmin, ymax, xmax and the model class 1..C, negated for crowd boxes)."""
 
     def __init__(self, path, names, renames, size=(240, 320)):
         ann_path = _annotations_path(path)
@@ -221,5 +222,7 @@ class CocoSet:
         return out
 
     def stats(self):
-        n = np.asarray([len(b) for b in self.boxes])
-        return {"images": len(self), "boxes": int(n.sum()), "images_without_boxes": int((n == 0).sum())}
+        n = np.asarray([int((b[:, 4] > 0).sum()) for b in self.boxes])
+        crowd = sum(int((b[:, 4] < 0).sum()) for b in self.boxes)
+        return {"images": len(self), "boxes": int(n.sum()), "crowd": crowd,
+                "images_without_boxes": int((n == 0).sum())}

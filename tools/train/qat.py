@@ -58,24 +58,26 @@ def fine_tune(tf, qmodel, cfg, a, images, data, anchors):
     import ssd_targets
     import train as trainer
     targs = argparse.Namespace(batch=a.batch, steps=a.steps, seed=a.seed + 1000, size=tuple(cfg["input"]),
-                               names=cfg["classes"], lr=a.lr, warmup=max(1, a.steps // 10))
+                               names=cfg["classes"], lr=a.lr, warmup=max(1, a.steps // 10),
+                               min_height=cfg.get("min_height", 0.0))
     opt = tf.keras.optimizers.Adam(learning_rate=a.lr, global_clipnorm=10.0)
 
     @tf.function
-    def step(x, t_box, t_cls, pos, lr):
+    def step(x, t_box, t_cls, pos, w_cls, lr):
         opt.learning_rate.assign(lr)
         with tf.GradientTape() as tape:
             boxes, scores = qmodel(x, training=True)
-            loss, lc, lb = ssd_targets.ssd_loss(boxes, scores, t_box, t_cls, pos, cfg["cls_loss"])
+            loss, lc, lb = ssd_targets.ssd_loss(boxes, scores, t_box, t_cls, pos, cfg["cls_loss"],
+                                                cls_weight=w_cls)
         grads = tape.gradient(loss, qmodel.trainable_variables)
         opt.apply_gradients(zip(grads, qmodel.trainable_variables))
         return tf.stack([loss, lc, lb])
 
     t0 = time.time()
     k = 0
-    for x, t_box, t_cls, pos in trainer.make_dataset(tf, images, data, anchors, targs, 0):
+    for x, t_box, t_cls, pos, w_cls in trainer.make_dataset(tf, images, data, anchors, targs, 0):
         lr = trainer.lr_at(k, targs)
-        losses = step(x, t_box, t_cls, pos, tf.constant(lr, tf.float32)).numpy()
+        losses = step(x, t_box, t_cls, pos, w_cls, tf.constant(lr, tf.float32)).numpy()
         k += 1
         if k % 10 == 0 or k == a.steps:
             print("qat: step %d/%d loss %.4f (cls %.4f box %.4f) lr %.2e %.1f img/s" %

@@ -10,6 +10,12 @@ anchor is positive for the box it overlaps most when IoU >= 0.5, and every box a
 anchor that overlaps it most. Box targets use the faster-RCNN coder with scales 10/10/5/5:
 ty = 10 (yc - ya) / ha, tx = 10 (xc - xa) / wa, th = 5 log(h / ha), tw = 5 log(w / wa).
 Class targets are one-hot over [background, class 1..C] for the sigmoid scores.
+
+Ignore regions (the Caltech "reasonable" / KITTI rule; crowd boxes and boxes under
+train.py --min-height): they take part in the matching like any box, but an anchor matched to
+one (IoU >= 0.5, or forced to it) is neither positive nor background: its classification
+weight is 0 and it has no box loss. An ignore region's forced anchor never takes an anchor that
+a real box matches at IoU >= 0.5, and a real box's forced anchor is always its own.
 """
 import os
 import sys
@@ -58,29 +64,43 @@ def _iou(anchor_corners, boxes):
     return inter / tf.maximum(area_a + area_b - inter, 1e-9)
 
 
-def encode(anchors, boxes, labels, num_classes):
-    """Targets for one image: box targets [N, 4], one-hot classes [N, C+1], positive mask [N].
+def _match(anchors, boxes, ignore):
+    """Matched box index [N] and the matched mask [N] (IoU >= MATCH_IOU or forced)."""
+    m = tf.shape(boxes)[0]
+    iou = _iou(_corners(anchors), boxes)
+    best_box = tf.argmax(iou, axis=1, output_type=tf.int32)
+    best_iou = tf.reduce_max(iou, axis=1)
+    # Each box claims its best anchor (the OD API's force_match_for_each_row): ignore regions
+    # first and only where no box matches at the threshold, then the real boxes.
+    forced = tf.argmax(iou, axis=0, output_type=tf.int32)
+    free = tf.gather(best_iou, forced) < MATCH_IOU
+    for sel in (ignore & free, tf.logical_not(ignore)):
+        idx = tf.boolean_mask(forced, sel)[:, None]
+        best_box = tf.tensor_scatter_nd_update(best_box, idx, tf.boolean_mask(tf.range(m), sel))
+        best_iou = tf.tensor_scatter_nd_update(best_iou, idx, tf.ones(tf.shape(idx)[:1]))
+    return best_box, best_iou >= MATCH_IOU
 
-    boxes: [M, 4] normalised (ymin, xmin, ymax, xmax), labels: [M] int32 in 1..C; M may be 0.
+
+def encode(anchors, boxes, labels, num_classes, ignore=None):
+    """Targets for one image: box targets [N, 4], one-hot classes [N, C+1], positive mask [N],
+    classification weight [N] (0 on anchors matched to an ignore region, else 1).
+
+    boxes: [M, 4] normalised (ymin, xmin, ymax, xmax), labels: [M] int32 in 1..C; M may be 0;
+    ignore: [M] bool, True for ignore regions (default none).
     """
     anchors = tf.constant(anchors) if not isinstance(anchors, tf.Tensor) else anchors
     n = tf.shape(anchors)[0]
     m = tf.shape(boxes)[0]
-
-    def matched():
-        iou = _iou(_corners(anchors), boxes)
-        best_box = tf.argmax(iou, axis=1, output_type=tf.int32)
-        best_iou = tf.reduce_max(iou, axis=1)
-        # Each box claims its best anchor (the OD API's force_match_for_each_row).
-        forced = tf.argmax(iou, axis=0, output_type=tf.int32)
-        best_box = tf.tensor_scatter_nd_update(best_box, forced[:, None], tf.range(m))
-        best_iou = tf.tensor_scatter_nd_update(best_iou, forced[:, None], tf.ones([m]))
-        return best_box, best_iou >= MATCH_IOU
+    if ignore is None:
+        ignore = tf.zeros([m], tf.bool)
 
     def unmatched():
         return tf.zeros([n], tf.int32), tf.zeros([n], tf.bool)
 
-    best_box, pos = tf.cond(m > 0, matched, unmatched)
+    best_box, matched = tf.cond(m > 0, lambda: _match(anchors, boxes, ignore), unmatched)
+    safe_ignore = tf.concat([ignore, tf.zeros([1], tf.bool)], 0)
+    hits_ignore = matched & tf.gather(safe_ignore, tf.where(matched, best_box, m))
+    pos = matched & tf.logical_not(hits_ignore)
     safe = tf.concat([boxes, tf.constant([[0.0, 0.0, 1.0, 1.0]])], 0)
     g = tf.gather(safe, tf.where(pos, best_box, m))
     gh, gw = g[:, 2] - g[:, 0], g[:, 3] - g[:, 1]
@@ -92,7 +112,7 @@ def encode(anchors, boxes, labels, num_classes):
     safe_labels = tf.concat([labels, tf.zeros([1], tf.int32)], 0)
     cls = tf.where(pos, tf.gather(safe_labels, tf.where(pos, best_box, m)), 0)
     return (tf.where(pos[:, None], t, 0.0), tf.one_hot(cls, num_classes + 1),
-            tf.cast(pos, tf.float32))
+            tf.cast(pos, tf.float32), 1.0 - tf.cast(hits_ignore, tf.float32))
 
 
 def decode(anchors, enc):
@@ -113,11 +133,14 @@ def focal_loss(probs, target, alpha=0.25, gamma=2.0):
     return -w * tf.pow(1.0 - pt, gamma) * tf.math.log(pt)
 
 
-def hard_negative_loss(probs, target, pos, ratio=3.0, min_negatives=3):
+def hard_negative_loss(probs, target, pos, ratio=3.0, min_negatives=3, weight=None):
     """Sigmoid cross-entropy with the OD API's hard-negative mining: all positives and the
-    `ratio` x positives (at least `min_negatives`) highest-loss negatives of each image."""
+    `ratio` x positives (at least `min_negatives`) highest-loss negatives of each image
+    (anchors of weight 0, the ignored ones, are never mined)."""
     p = tf.clip_by_value(probs, 1e-6, 1.0 - 1e-6)
     ce = -(target * tf.math.log(p) + (1.0 - target) * tf.math.log(1.0 - p))
+    if weight is not None:
+        ce = ce * weight[..., None]
     per_anchor = tf.reduce_sum(ce, axis=-1)
     neg_loss = tf.where(pos > 0, 0.0, per_anchor)
     k = tf.cast(tf.maximum(tf.reduce_sum(pos, axis=1) * ratio, min_negatives), tf.int32)
@@ -128,13 +151,17 @@ def hard_negative_loss(probs, target, pos, ratio=3.0, min_negatives=3):
     return tf.where(keep[..., None], ce, 0.0)
 
 
-def ssd_loss(pred_boxes, pred_scores, t_boxes, t_cls, pos, cls_loss="focal", box_weight=1.0):
-    """Mean over the batch of (classification + box_weight x Huber box loss) / positives."""
+def ssd_loss(pred_boxes, pred_scores, t_boxes, t_cls, pos, cls_loss="focal", box_weight=1.0,
+             cls_weight=None):
+    """Mean over the batch of (classification + box_weight x Huber box loss) / positives;
+    cls_weight [B, N] (encode's fourth output) scales each anchor's classification loss."""
     npos = tf.maximum(tf.reduce_sum(pos), 1.0)
     if cls_loss == "focal":
         lc = focal_loss(pred_scores, t_cls)
+        if cls_weight is not None:
+            lc = lc * cls_weight[..., None]
     else:
-        lc = hard_negative_loss(pred_scores, t_cls, pos)
+        lc = hard_negative_loss(pred_scores, t_cls, pos, weight=cls_weight)
     huber = tf.keras.losses.Huber(delta=1.0, reduction="none")
     lb = huber(t_boxes[..., None], pred_boxes[..., None]) * pos[..., None]
     cls_term = tf.reduce_sum(lc) / npos

@@ -34,7 +34,8 @@ import numpy as np  # noqa: E402
 import coco_data  # noqa: E402
 
 CONFIG_KEYS = ("alpha", "classes", "batch", "steps", "lr", "warmup", "cls_loss", "seed",
-               "freeze_bn", "weight_decay", "input")
+               "freeze_bn", "weight_decay", "input", "min_height")
+CONFIG_DEFAULTS = {"min_height": 0.0}  # keys older run folders lack
 
 
 def parse_args(argv):
@@ -55,10 +56,19 @@ def parse_args(argv):
                     help="sigmoid focal loss, or cross-entropy with 3:1 hard-negative mining")
     ap.add_argument("--freeze-bn", type=float, default=0.5,
                     help="fraction of the steps with batch-norm statistics learnt (1 = always)")
+    ap.add_argument("--min-height", type=float, default=0.0, metavar="PX",
+                    help="boxes shorter than PX pixels (after augmentation) are ignore regions: "
+                         "their anchors get no loss (0 = off; crowd boxes always are)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--init", default="", help="start from these weights (.weights.h5)")
     ap.add_argument("--ckpt-every", type=int, default=100)
     ap.add_argument("--log-every", type=int, default=10)
+    ap.add_argument("--frames-cache", default="", metavar="FILE.npy",
+                    help="keep the decoded frames in this file (and FILE.json, the list of "
+                         "frames it holds) and take them from it when it holds this set's")
+    ap.add_argument("--save-weights", action="store_true",
+                    help="write OUT/model.weights.h5 from the latest checkpoint of a stopped run "
+                         "(the same settings) and stop, without training")
     ap.add_argument("--check-only", action="store_true", help="validate the data set and stop")
     a = ap.parse_args(argv)
     try:
@@ -69,6 +79,8 @@ def parse_args(argv):
         ap.error("--input must be HxW, e.g. 240x320")
     if a.steps < 1 or a.batch < 1 or a.lr <= 0 or not 0 < a.alpha <= 1.5:
         ap.error("--steps, --batch, --lr and --alpha must be positive (alpha at most 1.5)")
+    if not 0.0 <= a.min_height < a.size[0]:
+        ap.error("--min-height must be in [0, frame height)")
     if not 0.0 <= a.freeze_bn <= 1.0:
         ap.error("--freeze-bn must be in [0, 1]")
     try:
@@ -81,20 +93,40 @@ def parse_args(argv):
 def run_config(a):
     return {"alpha": a.alpha, "classes": a.names, "batch": a.batch, "steps": a.steps,
             "lr": a.lr, "warmup": a.warmup, "cls_loss": a.cls_loss, "seed": a.seed,
-            "freeze_bn": a.freeze_bn, "weight_decay": a.weight_decay, "input": list(a.size)}
+            "freeze_bn": a.freeze_bn, "weight_decay": a.weight_decay, "input": list(a.size),
+            "min_height": a.min_height}
 
 
-def check_resume(a, cfg):
-    """The run folder's config.json must be this run's (a resumed run continues the same run)."""
+def check_resume(a, cfg, free=()):
+    """The run folder's config.json must be this run's (a resumed run continues the same run);
+    keys in `free` may differ. Returns the folder's configuration (None for a new folder)."""
     path = os.path.join(a.out, "config.json")
     if os.path.exists(path):
         with open(path) as f:
             old = json.load(f)
-        diff = [k for k in CONFIG_KEYS if old.get("config", {}).get(k) != cfg[k]]
+        oc = dict(CONFIG_DEFAULTS, **old.get("config", {}))
+        diff = [k for k in CONFIG_KEYS if oc.get(k) != cfg[k] and k not in free]
         if diff:
             sys.exit("train: %s holds a run with other settings (%s); use another --out" %
-                     (a.out, ", ".join("%s %s -> %s" % (k, old["config"].get(k), cfg[k])
+                     (a.out, ", ".join("%s %s -> %s" % (k, oc.get(k), cfg[k])
                                        for k in diff)))
+        return oc
+    return None
+
+
+def check_new_steps(a, old, step):
+    """--steps may change on resume while the run is still in its warm-up: up to there the
+    learning rate and the sample order do not depend on it, so the run is the one a fresh start
+    with the new --steps makes (a way to fit a run to the time it has, from the measured step
+    time)."""
+    if old is None or old["steps"] == a.steps:
+        return
+    if step > a.warmup or a.steps <= step:
+        sys.exit("train: %s holds a run with --steps %d at step %d; --steps %d can only be given "
+                 "before the end of the warm-up (%d steps)" % (a.out, old["steps"], step, a.steps,
+                                                              a.warmup))
+    print("train: --steps %d -> %d at step %d (still in the warm-up)" % (old["steps"], a.steps,
+                                                                        step), flush=True)
 
 
 def lr_at(step, a):
@@ -139,12 +171,22 @@ def make_dataset(tf, images, data, anchors, a, start_step):
 
     def prepare(img, boxes, labels, n, seed):
         img, boxes, labels = augment.augment(img, boxes[:n], labels[:n], seed)
-        t_box, t_cls, pos = ssd_targets.encode(anchors_t, boxes, labels, len(a.names))
-        return augment.to_model_input(img), t_box, t_cls, pos
+        ignore = ignore_mask(boxes, labels, a.size[0], a.min_height)
+        t_box, t_cls, pos, w_cls = ssd_targets.encode(anchors_t, boxes, tf.abs(labels),
+                                                      len(a.names), ignore)
+        return augment.to_model_input(img), t_box, t_cls, pos, w_cls
 
     ds = tf.data.Dataset.from_generator(gen, output_signature=sig)
     ds = ds.map(prepare, num_parallel_calls=1, deterministic=True)
     return ds.batch(a.batch, drop_remainder=True).prefetch(2)
+
+
+def ignore_mask(boxes, labels, image_h, min_height):
+    """Ignore regions among the boxes of one (augmented) frame: crowd boxes (negative labels)
+    and boxes shorter than min_height pixels (the Caltech "reasonable" / KITTI rule)."""
+    import tensorflow as tf
+    short = (boxes[:, 2] - boxes[:, 0]) * float(image_h) < min_height
+    return tf.logical_or(labels < 0, short)
 
 
 class Progress:
@@ -197,7 +239,7 @@ def build(tf, a):
     model = build_ssd.build_model(a.alpha, a.size + (3,), len(a.names), False, batch_size=None,
                                   batch_norm=FusedBatchNormalization)
     if a.init:
-        model.load_weights(a.init)
+        load_plain_weights(model, a, a.init)
     else:
         init_score_bias(model)
     opt = tf.keras.optimizers.AdamW(learning_rate=a.lr, weight_decay=a.weight_decay,
@@ -219,6 +261,24 @@ def init_score_bias(model, prior=0.01):
             layer.set_weights([k, b])
 
 
+def load_plain_weights(model, a, path):
+    """--init: weights of build_ssd's plain graph (model.weights.h5 of a run), copied by layer
+    name (the training graph's batch-norm layers are of another class, so the file does not
+    load into it directly)."""
+    import build_ssd
+    plain = build_ssd.build_model(a.alpha, a.size + (3,), len(a.names), False)
+    try:
+        plain.load_weights(path)
+    except (ValueError, OSError) as e:
+        sys.exit("train: --init %s: %s" % (path, str(e).splitlines()[0]))
+    n = 0
+    for layer in plain.layers:
+        if layer.get_weights():
+            model.get_layer(layer.name).set_weights(layer.get_weights())
+            n += 1
+    print("train: --init: %d layers' weights from %s" % (n, path), flush=True)
+
+
 def save_plain_weights(model, a, path):
     """The weights in build_ssd's own batch-1 graph (plain batch-norm layers), copied by layer
     name: the file loads with build_ssd.py --weights, export.py and qat.py."""
@@ -234,11 +294,12 @@ def make_step(tf, model, opt, a, bn_training):
     import ssd_targets
 
     @tf.function(reduce_retracing=True)
-    def step(x, t_box, t_cls, pos, lr):
+    def step(x, t_box, t_cls, pos, w_cls, lr):
         opt.learning_rate.assign(lr)
         with tf.GradientTape() as tape:
             boxes, scores = model(x, training=bn_training)
-            loss, lc, lb = ssd_targets.ssd_loss(boxes, scores, t_box, t_cls, pos, a.cls_loss)
+            loss, lc, lb = ssd_targets.ssd_loss(boxes, scores, t_box, t_cls, pos, a.cls_loss,
+                                                cls_weight=w_cls)
         grads = tape.gradient(loss, model.trainable_variables)
         opt.apply_gradients(zip(grads, model.trainable_variables))
         return tf.stack([loss, lc, lb])
@@ -249,9 +310,35 @@ def make_step(tf, model, opt, a, bn_training):
 def load(a):
     data = coco_data.CocoSet(a.data, a.names, a.renames, a.size)
     st = data.stats()
-    print("train: %s: %d images, %d boxes, %d images without boxes" %
-          (data.path, st["images"], st["boxes"], st["images_without_boxes"]), flush=True)
+    print("train: %s: %d images, %d boxes, %d crowd boxes, %d images without boxes" %
+          (data.path, st["images"], st["boxes"], st["crowd"], st["images_without_boxes"]),
+          flush=True)
+    if a.min_height > 0:
+        h = np.concatenate([b[b[:, 4] > 0, 2] - b[b[:, 4] > 0, 0] for b in data.boxes]) * a.size[0]
+        print("train: --min-height %g: %d of %d boxes (%.1f %%) are ignore regions before "
+              "augmentation" % (a.min_height, int((h < a.min_height).sum()), len(h),
+                                100.0 * float((h < a.min_height).mean()) if len(h) else 0.0),
+              flush=True)
     return data
+
+
+def load_frames(data, cache):
+    """All frames [N, H, W] uint8, from the cache when it lists exactly these files (paths,
+    sizes and modification times), else decoded (and written to the cache when one is named)."""
+    key = [[f, os.path.getsize(f), int(os.path.getmtime(f))] for f in data.files]
+    if cache and os.path.exists(cache) and os.path.exists(cache + ".json"):
+        with open(cache + ".json") as f:
+            held = json.load(f)
+        if held.get("frames") == key and held.get("shape") == [len(key)] + list(data.size):
+            print("train: frames from %s" % cache, flush=True)
+            return np.load(cache)
+    images = data.load_images(lambda k, n: print("train: decoded %d / %d frames" % (k, n),
+                                                 flush=True))
+    if cache:
+        np.save(cache, images)
+        with open(cache + ".json", "w") as f:
+            json.dump({"shape": list(images.shape), "frames": key}, f)
+    return images
 
 
 def finished_run(tf, a):
@@ -259,18 +346,27 @@ def finished_run(tf, a):
     latest = tf.train.latest_checkpoint(os.path.join(a.out, "ckpt"))
     if not latest:
         return False
-    check_resume(a, run_config(a))
+    old = check_resume(a, run_config(a), free=("steps",))
+    if old is not None and old["steps"] != a.steps:
+        return False  # train() takes or refuses the new --steps (check_new_steps)
     return int(tf.train.load_variable(latest, "step/.ATTRIBUTES/VARIABLE_VALUE")) >= a.steps
 
 
-def resave(tf, a):
-    """A finished run: its final weights written again (no frames decoded, no training)."""
+def resave(tf, a, stopped=False):
+    """A finished run: its final weights written again (no frames decoded, no training); with
+    --save-weights, a stopped run's weights at its latest checkpoint."""
     model, opt = build(tf, a)
-    ckpt = tf.train.Checkpoint(model=model, optimizer=opt, step=tf.Variable(0, dtype=tf.int64))
+    step = tf.Variable(0, dtype=tf.int64)
+    ckpt = tf.train.Checkpoint(model=model, optimizer=opt, step=step)
     latest = tf.train.latest_checkpoint(os.path.join(a.out, "ckpt"))
+    if not latest:
+        sys.exit("train: --save-weights: %s has no checkpoint" % a.out)
     ckpt.restore(latest).expect_partial()
     save_plain_weights(model, a, os.path.join(a.out, "model.weights.h5"))
-    print("train: the run was complete (%s); weights written again" % latest)
+    if stopped:
+        print("train: weights of step %d of %d written (%s)" % (int(step), a.steps, latest))
+    else:
+        print("train: the run was complete (%s); weights written again" % latest)
     return 0
 
 
@@ -282,14 +378,13 @@ def train(a):
         return 0
     if finished_run(tf, a):
         return resave(tf, a)
-    t_load = time.time()
-    images = data.load_images(lambda k, n: print("train: decoded %d / %d frames" % (k, n),
-                                                 flush=True))
-    print("train: frames decoded in %.1f s" % (time.time() - t_load), flush=True)
+    if a.save_weights:
+        check_resume(a, run_config(a))
+        return resave(tf, a, stopped=True)
     os.makedirs(a.out, exist_ok=True)
     cfg = run_config(a)
-    check_resume(a, cfg)
-    model, opt = build(tf, a)
+    old_cfg = check_resume(a, cfg, free=("steps",))
+    model, opt = build(tf, a)  # before decoding: a bad --init fails at once
     anchors = ssd_targets.anchors_for(model, *a.size)
     step_var = tf.Variable(0, dtype=tf.int64, name="step")
     ckpt = tf.train.Checkpoint(model=model, optimizer=opt, step=step_var)
@@ -298,6 +393,10 @@ def train(a):
         ckpt.restore(mgr.latest_checkpoint).expect_partial()
         print("train: resumed from %s at step %d" % (mgr.latest_checkpoint, int(step_var)),
               flush=True)
+    check_new_steps(a, old_cfg, int(step_var))
+    t_load = time.time()
+    images = load_frames(data, a.frames_cache)
+    print("train: frames decoded in %.1f s" % (time.time() - t_load), flush=True)
     with open(os.path.join(a.out, "config.json"), "w") as f:
         json.dump({"config": cfg, "data": data.path, "anchors": int(len(anchors))}, f, indent=1)
     start = int(step_var)
@@ -315,9 +414,10 @@ def train(a):
     prog.n_images = len(images)
     t_start = time.time()
     k = start
-    for x, t_box, t_cls, pos in make_dataset(tf, images, data, anchors, a, start):
+    for x, t_box, t_cls, pos, w_cls in make_dataset(tf, images, data, anchors, a, start):
         lr = lr_at(k, a)
-        losses = steps[k < freeze_at](x, t_box, t_cls, pos, tf.constant(lr, tf.float32)).numpy()
+        losses = steps[k < freeze_at](x, t_box, t_cls, pos, w_cls,
+                                      tf.constant(lr, tf.float32)).numpy()
         if not np.all(np.isfinite(losses)):
             mgr.save(checkpoint_number=k)
             sys.exit("train: loss is not finite at step %d (%s); last checkpoint kept" % (k, losses))
@@ -327,8 +427,11 @@ def train(a):
         if k % a.ckpt_every == 0 or stop["now"] or k == a.steps:
             mgr.save(checkpoint_number=k)
         if stop["now"]:
-            print("train: stopped at step %d; run the same command to resume" % k)
-            return 130
+            print("train: stopped at step %d; run the same command to resume" % k, flush=True)
+            # The checkpoint is written; leave at once: an interpreter exit waits on the input
+            # pipeline's generator thread, which can keep a stopped run alive for minutes.
+            sys.stderr.flush()
+            os._exit(130)
     wall = time.time() - t_start
     save_plain_weights(model, a, os.path.join(a.out, "model.weights.h5"))
     if k == start:
