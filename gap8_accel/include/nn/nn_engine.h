@@ -57,7 +57,16 @@ typedef struct nn_engine_options {
   /// are in the cache); the same kernels on the same rows, so the same bytes. 0: layer by layer.
   /// The tiled path ignores it.
   int fuse;
+  /// Reference path on an open cluster of several cores: a layer with less work than this
+  /// (multiply-accumulates plus output bytes) runs on core 0 alone, a larger one is shared by
+  /// the cores (bands of output rows or channels, the same bytes). Default
+  /// NN_ENGINE_PARALLEL_MIN_WORK; 0 shares every layer the cores can split.
+  uint32_t parallel_min_work;
 } nn_engine_options_t;
+
+/// Default nn_engine_options_t.parallel_min_work: below this a fork and join of the host's
+/// threads costs more than the second core saves.
+#define NN_ENGINE_PARALLEL_MIN_WORK 131072u
 
 /// nn_engine_layer_fusion values.
 enum {

@@ -25,6 +25,7 @@ nn_engine_options_t nn_engine_options_default(void) {
   o.path = NN_PATH_REFERENCE;
   o.gray_input = 0;
   o.fuse = 1;
+  o.parallel_min_work = NN_ENGINE_PARALLEL_MIN_WORK;
   return o;
 }
 
@@ -635,9 +636,36 @@ static void split_range(int32_t n, uint32_t core, uint32_t cores, int32_t *a, in
   *b = (int32_t)(((int64_t)n * (core + 1u)) / cores);
 }
 
-// This core's share of a convolution output of rows x ch: a band of rows, or of channels where
-// there are fewer rows than cores; 0 where the share is empty.
-static int conv_share(int32_t rows, int32_t ch, uint32_t core, uint32_t cores, nn_range_t *r) {
+// Output channels are shared in groups of this many: the x86 micro-tiles hold 8 or 16
+// channels, so a share boundary never cuts a register of outputs in two.
+#define SHARE_CH_GROUP 16
+
+// Channels [*a, *b) of `core`'s band of ch channels: groups of SHARE_CH_GROUP split evenly.
+static void split_channels(int32_t ch, uint32_t core, uint32_t cores, int32_t *a, int32_t *b) {
+  int32_t groups = (ch + SHARE_CH_GROUP - 1) / SHARE_CH_GROUP, g0, g1;
+  split_range(groups, core, cores, &g0, &g1);
+  *a = g0 * SHARE_CH_GROUP < ch ? g0 * SHARE_CH_GROUP : ch;
+  *b = g1 * SHARE_CH_GROUP < ch ? g1 * SHARE_CH_GROUP : ch;
+}
+
+// Largest band that `cores` cores get of n rows (channels = 0) or n channels (1).
+static int32_t busiest_band(int32_t n, uint32_t cores, int channels) {
+  int32_t most = 0;
+  for (uint32_t c = 0; c < cores; ++c) {
+    int32_t a, b;
+    if (channels) {
+      split_channels(n, c, cores, &a, &b);
+    } else {
+      split_range(n, c, cores, &a, &b);
+    }
+    most = b - a > most ? b - a : most;
+  }
+  return most;
+}
+
+// The tiled path's share of a tile's rows x ch outputs (the cluster's split): a band of rows,
+// or of channels where the tile has fewer rows than cores; 0 where the share is empty.
+static int tile_share(int32_t rows, int32_t ch, uint32_t core, uint32_t cores, nn_range_t *r) {
   r->row_begin = 0;
   r->row_end = rows;
   r->ch_begin = 0;
@@ -646,6 +674,24 @@ static int conv_share(int32_t rows, int32_t ch, uint32_t core, uint32_t cores, n
     split_range(rows, core, cores, &r->row_begin, &r->row_end);
   } else {
     split_range(ch, core, cores, &r->ch_begin, &r->ch_end);
+  }
+  return r->row_begin != r->row_end && r->ch_begin != r->ch_end;
+}
+
+// This core's share of a convolution output of rows x ch: a band of rows, or a band of
+// channel groups where the busiest core gets fewer outputs that way (fewer rows than cores,
+// or an odd row count such as 15 on two cores); 0 where the share is empty.
+static int conv_share(int32_t rows, int32_t ch, uint32_t core, uint32_t cores, nn_range_t *r) {
+  r->row_begin = 0;
+  r->row_end = rows;
+  r->ch_begin = 0;
+  r->ch_end = ch;
+  int64_t by_rows = (int64_t)busiest_band(rows, cores, 0) * ch;
+  int64_t by_ch = (int64_t)busiest_band(ch, cores, 1) * rows;
+  if (by_rows <= by_ch) {
+    split_range(rows, core, cores, &r->row_begin, &r->row_end);
+  } else {
+    split_channels(ch, core, cores, &r->ch_begin, &r->ch_end);
   }
   return r->row_begin != r->row_end && r->ch_begin != r->ch_end;
 }
@@ -867,7 +913,37 @@ static void par_worker(void *arg) {
   j->status[core] = par_slice(j->e, j->li, core, nn_cluster_cores());
 }
 
+// 1 when layer li is worth sharing: an op the cores can split, with at least
+// options.parallel_min_work multiply-accumulates plus output bytes (a fork and join costs
+// about a microsecond on the host; a small layer runs faster on core 0 alone).
+static int worth_sharing(const nn_engine_t *e, uint32_t li) {
+  const nn_model_t *m = e->model;
+  const nn_model_layer_t *l = &m->layers[li];
+  switch (l->op) {
+    case NN_OP_CONV_2D:
+    case NN_OP_DEPTHWISE_CONV_2D:
+    case NN_OP_PAD:
+    case NN_OP_ADD:
+    case NN_OP_LOGISTIC:
+    case NN_OP_QUANTIZE:
+      break;
+    default:
+      return 0;  // RESHAPE, CONCATENATION: core 0
+  }
+  uint64_t work = nn_model_tensor_elems(&m->tensors[l->output]);
+  if (l->op == NN_OP_CONV_2D || l->op == NN_OP_DEPTHWISE_CONV_2D) {
+    work += nn_model_layer_macs(m, l);
+  }
+  if (e->fusion[li] == NN_FUSE_HEAD) {
+    work += nn_model_tensor_elems(&m->tensors[m->layers[li + 1u].output]);
+  }
+  return work >= e->options.parallel_min_work;
+}
+
 static scout_status_t run_parallel(nn_engine_t *e, uint32_t li) {
+  if (!worth_sharing(e, li)) {
+    return run_reference(e, li);
+  }
   static par_job_t job;  // one layer at a time
   memset(&job, 0, sizeof(job));
   job.e = e;
@@ -1081,7 +1157,7 @@ static scout_status_t tile_conv(const job_t *j, const tile_t *tl, uint32_t b, ui
   conv_args_t a;
   conv_args_tile(j, tl, b, &a);
   nn_range_t r;
-  if (!conv_share(a.od.h, a.od.c, core, cores, &r)) {
+  if (!tile_share(a.od.h, a.od.c, core, cores, &r)) {
     return SCOUT_OK;
   }
   nn_scratch_t s = core_scratch(j->e, core);

@@ -42,6 +42,10 @@ static void check_cb(void *user, uint32_t li, const int8_t *out, uint32_t bytes)
 
 static int parallel_reference;  // run the reference path on the open cluster
 static int no_fuse;             // run every layer alone (nn_engine_options_t.fuse = 0)
+static uint32_t cluster_cores = NN_CLUSTER_MAX_CORES;  // cores of the cluster run() opens
+// nn_engine_options_t.parallel_min_work: 0 (the tests' default) shares every layer, small ones
+// included, so that the tiny model's layers are split too.
+static uint32_t min_work;
 
 static int run(const nn_plan_t *p, nn_engine_kernels_t kernels, nn_engine_path_t path,
                nn_engine_layer_cb_t cb, nn_engine_t *e) {
@@ -49,6 +53,7 @@ static int run(const nn_plan_t *p, nn_engine_kernels_t kernels, nn_engine_path_t
   o.kernels = kernels;
   o.path = path;
   o.fuse = !no_fuse;
+  o.parallel_min_work = min_work;
   size_t need = nn_engine_arena_size(&model, p);
   if (!UT_CHECK(need > 0 && need <= sizeof(arena))) {
     return 0;
@@ -65,7 +70,7 @@ static int run(const nn_plan_t *p, nn_engine_kernels_t kernels, nn_engine_path_t
   nn_engine_set_callback(e, cb, NULL);
   int cluster = path == NN_PATH_TILED || parallel_reference;
   if (cluster) {
-    UT_EQ(nn_cluster_open(NN_CLUSTER_MAX_CORES), SCOUT_OK);
+    UT_EQ(nn_cluster_open(cluster_cores), SCOUT_OK);
   }
   scout_status_t st = nn_engine_run(e);
   if (cluster) {
@@ -170,6 +175,51 @@ static void test_parallel_reference_matches(void) {
     UT_EQ(mismatched_layers, 0);
   }
   parallel_reference = 0;
+}
+
+// One thread and two or three (every layer shared, then only the layers above the default
+// work threshold) give every layer the same bytes with the fast kernels, fused and unfused, on
+// the tiny SSD and on the synthetic model (every op kind: PAD, DEPTHWISE, ADD, QUANTIZE,
+// CONV 3x3 / 1x1, RESHAPE, CONCAT, LOGISTIC). Two cores split the tiny SSD's odd row counts
+// by channels, three its even ones: both kinds of share are covered.
+static void check_threads_on(const nn_plan_t *p) {
+  static const uint32_t cores[2] = {2, 3};
+  static const uint32_t thresholds[2] = {0, NN_ENGINE_PARALLEL_MIN_WORK};
+  for (int f = 0; f < 2; ++f) {
+    nn_engine_t e;
+    no_fuse = f;
+    parallel_reference = 0;
+    if (!run(p, NN_KERNELS_AUTO, NN_PATH_REFERENCE, record_cb, &e)) {
+      continue;
+    }
+    for (int c = 0; c < 2; ++c) {
+      for (int t = 0; t < 2; ++t) {
+        parallel_reference = 1;
+        cluster_cores = cores[c];
+        min_work = thresholds[t];
+        mismatched_layers = 0;
+        if (run(p, NN_KERNELS_AUTO, NN_PATH_REFERENCE, check_cb, &e)) {
+          UT_EQ(mismatched_layers, 0);
+        }
+      }
+    }
+  }
+  no_fuse = 0;
+  parallel_reference = 0;
+  cluster_cores = NN_CLUSTER_MAX_CORES;
+  min_work = 0;
+}
+
+static void test_threads_give_the_same_bytes(void) {
+  check_threads_on(&plan);
+  static nn_model_t syn;
+  static nn_plan_t p_syn;
+  UT_EQ(nn_model_load(&syn, synthetic_model, synthetic_model_size, msg, sizeof(msg)), SCOUT_OK);
+  UT_EQ(nn_plan_make(&p_syn, &syn, 0, 0, msg, sizeof(msg)), SCOUT_OK);
+  nn_model_t saved = model;
+  model = syn;
+  check_threads_on(&p_syn);
+  model = saved;
 }
 
 // A 1x1 CONV_2D and the ADD after it, run together a chunk of rows at a time, give every
@@ -307,6 +357,7 @@ int main(void) {
       UT_CASE(test_reference_kernels_match),
       UT_CASE(test_tiled_matches_reference),
       UT_CASE(test_parallel_reference_matches),
+      UT_CASE(test_threads_give_the_same_bytes),
       UT_CASE(test_fused_matches_unfused),
       UT_CASE(test_small_tiles_match_reference),
       UT_CASE(test_detections_are_sorted_and_valid),
