@@ -816,14 +816,15 @@ static void bench_print_summary(const bench_ctx_t *x, uint64_t macs) {
   }
 }
 
-// One layer's line: its median time over the iterations.
+// One layer's line: its median time over the iterations (and, in JSON, its fastest one: on a
+// shared machine the sum of the layers' minima shows what preemption hides in the medians).
 static void bench_print_layer(const bench_ctx_t *x, uint32_t li) {
   long iters = x->cli->iters;
   for (long k = 0; k < iters; ++k) {
     x->col[k] = x->per[(size_t)k * x->nl + li];
   }
   qsort(x->col, (size_t)iters, sizeof(double), cmp_double);
-  double ms = x->col[iters / 2];
+  double ms = x->col[iters / 2], fastest = x->col[0];
   const nn_model_layer_t *l = &x->L.model.layers[li];
   const nn_model_tensor_t *o = &x->L.model.tensors[l->output];
   uint64_t lm = nn_model_layer_macs(&x->L.model, l);
@@ -833,9 +834,9 @@ static void bench_print_layer(const bench_ctx_t *x, uint32_t li) {
   const char *fname = fu == NN_FUSE_HEAD ? "head" : fu == NN_FUSE_TAIL ? "tail" : "none";
   if (x->cli->json) {
     printf(
-        "    {\"index\": %u, \"op\": \"%s\", \"ms\": %.4f, \"macs\": %llu, \"gmacs\": %.4f, "
-        "\"fused\": \"%s\"}%s\n",
-        li, nn_model_op_name(l->op), ms, (unsigned long long)lm, lg, fname,
+        "    {\"index\": %u, \"op\": \"%s\", \"ms\": %.4f, \"min_ms\": %.4f, \"macs\": %llu, "
+        "\"gmacs\": %.4f, \"fused\": \"%s\"}%s\n",
+        li, nn_model_op_name(l->op), ms, fastest, (unsigned long long)lm, lg, fname,
         li + 1 < x->nl ? "," : "");
   } else {
     char b[32];
