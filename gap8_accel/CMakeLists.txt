@@ -7,7 +7,7 @@ endif()
 file(GLOB nn_kernel_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/*.c)
 file(GLOB nn_engine_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/engine/*.c)
 # Kernel dispatch (src/x86/nn_dispatch.c, portable) and, on x86-64 hosts only, the SIMD tables
-# (AVX2, AVX-512 VNNI, AVX-512; per-file ISA flags, chosen at run time by CPU detection, so libnn
+# (AVX2, AVX-512 VNNI, AVX-512, AVX-512 BW without VNNI; per-file ISA flags, chosen at run time by CPU detection, so libnn
 # still runs without them).
 set(nn_simd_sources ${CMAKE_CURRENT_SOURCE_DIR}/src/x86/nn_dispatch.c
                     ${CMAKE_CURRENT_SOURCE_DIR}/src/x86/nn_dispatch_model.c)
@@ -18,10 +18,15 @@ if(SCOUT_PLATFORM STREQUAL "host" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|A
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/x86/nn_x86_conv_vnni.c PROPERTIES
                               COMPILE_OPTIONS "-mavx2;-mavx512f;-mavx512vl;-mavx512vnni")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/x86/nn_x86_conv_avx512.c
-                              ${CMAKE_CURRENT_SOURCE_DIR}/src/x86/nn_x86_depthwise_avx512.c
-                              ${CMAKE_CURRENT_SOURCE_DIR}/src/x86/nn_x86_add_avx512.c
-                              ${CMAKE_CURRENT_SOURCE_DIR}/src/x86/nn_x86_conv_gray_avx512.c PROPERTIES
+                              ${CMAKE_CURRENT_SOURCE_DIR}/src/x86/nn_x86_depthwise_avx512.c PROPERTIES
                               COMPILE_OPTIONS "-mavx2;-mavx512f;-mavx512bw;-mavx512vl;-mavx512vnni")
+  # Shared by the avx512 and avx512bw tables, or only for AVX-512 CPUs without VNNI: no VNNI
+  # instruction may appear in them.
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/x86/nn_x86_add_avx512.c
+                              ${CMAKE_CURRENT_SOURCE_DIR}/src/x86/nn_x86_conv_gray_avx512.c
+                              ${CMAKE_CURRENT_SOURCE_DIR}/src/x86/nn_x86_conv_avx512bw.c
+                              ${CMAKE_CURRENT_SOURCE_DIR}/src/x86/nn_x86_depthwise_avx512bw.c PROPERTIES
+                              COMPILE_OPTIONS "-mavx2;-mavx512f;-mavx512bw;-mavx512vl")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/x86/nn_dispatch.c PROPERTIES
                               COMPILE_DEFINITIONS SCOUT_NN_X86=1)
   list(APPEND nn_simd_sources ${CMAKE_CURRENT_SOURCE_DIR}/src/x86/nn_dispatch.c

@@ -105,11 +105,16 @@ const nn_dispatch_t *nn_dispatch_vnni(void);
 /// when the build has no x86 kernels or the CPU lacks AVX-512 F/BW/VL/VNNI.
 const nn_dispatch_t *nn_dispatch_avx512(void);
 
-/// NN_DISPATCH_REF: the reference table. NN_DISPATCH_AUTO: the first of the AVX-512, VNNI and
-/// AVX2 tables this CPU supports, else the reference table; on x86-64 hosts the environment
-/// variable SCOUT_NN_ISA=avx2|avx512vnni|avx512 picks that table instead (the reference table if
-/// the CPU lacks it or the value is unknown), to measure older instruction sets. Other values:
-/// NULL.
+/// The AVX-512 BW table for CPUs without VNNI (1x1 and CONV_2D with the 512-bit GEMM on int16
+/// pairs, VPMADDWD; depthwise and ADD with 512-bit registers), or NULL when the build has no
+/// x86 kernels or the CPU lacks AVX-512 F/BW/VL (it runs on VNNI CPUs too, more slowly).
+const nn_dispatch_t *nn_dispatch_avx512bw(void);
+
+/// NN_DISPATCH_REF: the reference table. NN_DISPATCH_AUTO: the first of the AVX-512, VNNI,
+/// AVX-512 BW and AVX2 tables this CPU supports, else the reference table; on x86-64 hosts the
+/// environment variable SCOUT_NN_ISA=avx2|avx512vnni|avx512|avx512bw picks that table instead (the
+/// reference table if the CPU lacks it or the value is unknown), to measure older instruction sets.
+/// Other values: NULL.
 const nn_dispatch_t *nn_dispatch_select(int kernels);
 
 /// True for a CONV_2D layer that runs on the 1x1 entry (1x1 filter, no padding).

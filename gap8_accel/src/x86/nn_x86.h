@@ -72,6 +72,28 @@ scout_status_t nn_x86z_conv2d_s8_range(const nn_conv_params_t *params,
                                        int8_t *output, const nn_range_t *range,
                                        const nn_scratch_t *scratch);
 
+/* The same GEMM on int16 pairs for AVX-512 F/BW/VL without VNNI (its own packed layout). */
+size_t nn_x86y_conv_packed_size(const nn_conv_params_t *params, const nn_dims_t *input_dims,
+                                const nn_dims_t *filter_dims, const nn_dims_t *output_dims);
+scout_status_t nn_x86y_conv_pack(const nn_conv_params_t *params, const nn_dims_t *input_dims,
+                                 const nn_dims_t *filter_dims, const int8_t *filter,
+                                 const int32_t *bias, const nn_dims_t *output_dims, void *packed,
+                                 size_t packed_size);
+scout_status_t nn_x86y_conv1x1_s8_range(const nn_conv_params_t *params,
+                                        const nn_per_channel_quant_t *quant,
+                                        const nn_dims_t *input_dims, const int8_t *input,
+                                        const nn_dims_t *filter_dims, const int8_t *filter,
+                                        const int32_t *bias, const nn_dims_t *output_dims,
+                                        int8_t *output, const nn_range_t *range,
+                                        const nn_scratch_t *scratch);
+scout_status_t nn_x86y_conv2d_s8_range(const nn_conv_params_t *params,
+                                       const nn_per_channel_quant_t *quant,
+                                       const nn_dims_t *input_dims, const int8_t *input,
+                                       const nn_dims_t *filter_dims, const int8_t *filter,
+                                       const int32_t *bias, const nn_dims_t *output_dims,
+                                       int8_t *output, const nn_range_t *range,
+                                       const nn_scratch_t *scratch);
+
 size_t nn_x86_depthwise_packed_size(const nn_conv_params_t *params, const nn_dims_t *input_dims,
                                     const nn_dims_t *filter_dims, const nn_dims_t *output_dims);
 scout_status_t nn_x86_depthwise_pack(const nn_conv_params_t *params, const nn_dims_t *input_dims,
@@ -88,6 +110,15 @@ scout_status_t nn_x86_depthwise_s8_range(const nn_conv_params_t *params,
 
 /* The same kernel with 512-bit registers (AVX-512 F/BW), same packed weights. */
 scout_status_t nn_x86z_depthwise_s8_range(const nn_conv_params_t *params,
+                                          const nn_per_channel_quant_t *quant,
+                                          const nn_dims_t *input_dims, const int8_t *input,
+                                          const nn_dims_t *filter_dims, const int8_t *filter,
+                                          const int32_t *bias, const nn_dims_t *output_dims,
+                                          int8_t *output, const nn_range_t *range,
+                                          const nn_scratch_t *scratch);
+
+/* The 512-bit depthwise kernel without VNNI (AVX-512 F/BW/VL): vpmaddwd + vpaddd. */
+scout_status_t nn_x86y_depthwise_s8_range(const nn_conv_params_t *params,
                                           const nn_per_channel_quant_t *quant,
                                           const nn_dims_t *input_dims, const int8_t *input,
                                           const nn_dims_t *filter_dims, const int8_t *filter,

@@ -1,7 +1,11 @@
 /* AVX-512 (512-bit, VNNI + BW) CONV_2D and 1x1 convolution: the GEMM of nn_x86_conv_vnni.c with
  * 16 output channels per register, and an epilogue that requantizes 16 lanes at a time,
  * narrows with saturating packs (two pixels x two groups at once) or vpmovsdb, and clamps the
- * bytes; partial channel ranges use masked stores. */
+ * bytes; partial channel ranges use masked stores.
+ *
+ * Built a second time with NN_Z_INT16 (nn_x86_conv_avx512bw.c) for AVX-512 BW CPUs without
+ * VNNI: the same GEMM and epilogue on int16 pairs (x, not x + 128; padding zp) with vpmaddwd +
+ * vpaddd instead of vpdpbusd, the weights as int16 pairs [group][k pair][lane][2]. */
 #include <immintrin.h>
 #include <string.h>
 
@@ -11,15 +15,37 @@
 #include "nn_x86_common.h"
 #include "nn_x86_requant512.h"
 
+#ifndef NN_Z_INT16
+#define NN_Z_INT16 0
+#endif
+#if NN_Z_INT16
+#define Z_MAGIC 0x59363858u /* "X86Y" */
+#define Z_KSTEP 2           /* A elements per int32 lane */
+#define Z_OFFSET 0          /* added to x (and to the zero point in the padding) */
+#define Z_FN(name) nn_x86y_##name
+typedef int16_t z_a_t; /* A row elements */
+typedef int16_t z_w_t; /* packed weights */
+/* acc += x0 w0 + x1 w1 per lane: vpdpwssd's sum, wrapping in 32 bits, without VNNI. */
+#define Z_DOT(acc, x, w) _mm512_add_epi32(acc, _mm512_madd_epi16(x, w))
+#else
 #define Z_MAGIC 0x5A363858u /* "X86Z" */
-#define Z_MR 8              /* output pixels per micro-tile */
-#define Z_KMAX 4096         /* largest reduction depth kept on the stack */
-#define Z_GMAX 64           /* groups of 16 channels whose constants are precomputed at a time */
+#define Z_KSTEP 4
+#define Z_OFFSET 128
+#define Z_FN(name) nn_x86z_##name
+typedef uint8_t z_a_t;
+typedef int8_t z_w_t;
+#define Z_DOT(acc, x, w) _mm512_dpbusd_epi32(acc, x, w)
+#endif
+/* One reduction step of a 16-channel group: 16 lanes x Z_KSTEP elements (64 bytes). */
+#define Z_WSTEP (16 * Z_KSTEP)
+#define Z_MR 8      /* output pixels per micro-tile */
+#define Z_KMAX 4096 /* largest reduction depth kept on the stack */
+#define Z_GMAX 64   /* groups of 16 channels whose constants are precomputed at a time */
 
 typedef struct z_header {
   uint32_t magic;
   int32_t k;  /* kh * kw * in_c */
-  int32_t kp; /* k rounded up to a multiple of 4 */
+  int32_t kp; /* k rounded up to a multiple of Z_KSTEP */
   int32_t n;  /* output channels */
   int32_t groups;
   int32_t input_zp;
@@ -27,8 +53,8 @@ typedef struct z_header {
   int32_t reserved[7];
 } z_header_t;
 
-size_t nn_x86z_conv_packed_size(const nn_conv_params_t *params, const nn_dims_t *input_dims,
-                                const nn_dims_t *filter_dims, const nn_dims_t *output_dims) {
+size_t Z_FN(conv_packed_size)(const nn_conv_params_t *params, const nn_dims_t *input_dims,
+                              const nn_dims_t *filter_dims, const nn_dims_t *output_dims) {
   if (params == NULL ||
       nn_conv2d_s8_prepare(params, input_dims, filter_dims, output_dims) != SCOUT_OK) {
     return 0;
@@ -37,16 +63,16 @@ size_t nn_x86z_conv_packed_size(const nn_conv_params_t *params, const nn_dims_t 
   if (k > Z_KMAX) {
     return 0;
   }
-  const int64_t kp = (k + 3) & ~(int64_t)3;
+  const int64_t kp = (k + Z_KSTEP - 1) & ~(int64_t)(Z_KSTEP - 1);
   const int64_t g = (filter_dims->n + 15) / 16;
-  return sizeof(z_header_t) + (size_t)(g * 16 * 4) + (size_t)(g * kp * 16);
+  return sizeof(z_header_t) + (size_t)(g * 16 * 4) + (size_t)(g * kp * 16) * sizeof(z_w_t);
 }
 
-scout_status_t nn_x86z_conv_pack(const nn_conv_params_t *params, const nn_dims_t *input_dims,
-                                 const nn_dims_t *filter_dims, const int8_t *filter,
-                                 const int32_t *bias, const nn_dims_t *output_dims, void *packed,
-                                 size_t packed_size) {
-  const size_t need = nn_x86z_conv_packed_size(params, input_dims, filter_dims, output_dims);
+scout_status_t Z_FN(conv_pack)(const nn_conv_params_t *params, const nn_dims_t *input_dims,
+                               const nn_dims_t *filter_dims, const int8_t *filter,
+                               const int32_t *bias, const nn_dims_t *output_dims, void *packed,
+                               size_t packed_size) {
+  const size_t need = Z_FN(conv_packed_size)(params, input_dims, filter_dims, output_dims);
   if (need == 0 || packed == NULL || filter == NULL || packed_size != need) {
     return SCOUT_ERR_ARG;
   }
@@ -54,7 +80,7 @@ scout_status_t nn_x86z_conv_pack(const nn_conv_params_t *params, const nn_dims_t
   memset(&h, 0, sizeof h);
   h.magic = Z_MAGIC;
   h.k = filter_dims->h * filter_dims->w * filter_dims->c;
-  h.kp = (h.k + 3) & ~3;
+  h.kp = (h.k + Z_KSTEP - 1) & ~(Z_KSTEP - 1);
   h.n = filter_dims->n;
   h.groups = (h.n + 15) / 16;
   h.input_zp = params->input_zp;
@@ -63,19 +89,20 @@ scout_status_t nn_x86z_conv_pack(const nn_conv_params_t *params, const nn_dims_t
   h.in_c = filter_dims->c;
   memcpy(packed, &h, sizeof h);
   int32_t *pb = (int32_t *)((uint8_t *)packed + sizeof h);
-  int8_t *pw = (int8_t *)((uint8_t *)packed + sizeof h + (size_t)h.groups * 16 * 4);
+  z_w_t *pw = (z_w_t *)((uint8_t *)packed + sizeof h + (size_t)h.groups * 16 * 4);
   for (int32_t oc = 0; oc < h.groups * 16; ++oc) {
     int64_t wsum = 0;
     const int32_t g = oc / 16, lane = oc % 16;
     for (int32_t kk = 0; kk < h.kp; ++kk) {
       const int32_t w = (oc < h.n && kk < h.k) ? filter[(size_t)oc * h.k + kk] : 0;
       wsum += w;
-      /* [group][k quad][lane][4]: one 512-bit load gives 16 channels x 4 taps. */
-      pw[(((size_t)g * (h.kp / 4) + kk / 4) * 16 + lane) * 4 + (kk & 3)] = (int8_t)w;
+      /* [group][k step][lane][Z_KSTEP]: one 512-bit load gives 16 channels x Z_KSTEP taps. */
+      pw[(((size_t)g * (h.kp / Z_KSTEP) + kk / Z_KSTEP) * 16 + lane) * Z_KSTEP + kk % Z_KSTEP] =
+          (z_w_t)w;
     }
     const int64_t b = (oc < h.n && bias != NULL) ? bias[oc] : 0;
-    /* x + 128 is what the products see; the reference accumulates in int32, so wrap. */
-    pb[oc] = (int32_t)(uint32_t)(uint64_t)(b - ((int64_t)params->input_zp + 128) * wsum);
+    /* x + Z_OFFSET is what the products see; the reference accumulates in int32, so wrap. */
+    pb[oc] = (int32_t)(uint32_t)(uint64_t)(b - ((int64_t)params->input_zp + Z_OFFSET) * wsum);
   }
   return SCOUT_OK;
 }
@@ -107,48 +134,48 @@ typedef struct z_ctx {
 
 /* Full 8-pixel tiles with named accumulators: GCC keeps them in registers without the copies it
  * inserts around an accumulator array in the loop. */
-#define Z_ROW(i, NR2)                                            \
-  do {                                                           \
-    int32_t v_;                                                  \
-    memcpy(&v_, a + (size_t)(i)*kp + (size_t)kk * 4, sizeof v_); \
-    const __m512i x_ = _mm512_set1_epi32(v_);                    \
-    c##i##0 = _mm512_dpbusd_epi32(c##i##0, x_, w0);              \
-    if (NR2) {                                                   \
-      c##i##1 = _mm512_dpbusd_epi32(c##i##1, x_, w1);            \
-    }                                                            \
+#define Z_ROW(i, NR2)                                                  \
+  do {                                                                 \
+    int32_t v_;                                                        \
+    memcpy(&v_, a + (size_t)(i)*kp + (size_t)kk * Z_KSTEP, sizeof v_); \
+    const __m512i x_ = _mm512_set1_epi32(v_);                          \
+    c##i##0 = Z_DOT(c##i##0, x_, w0);                                  \
+    if (NR2) {                                                         \
+      c##i##1 = Z_DOT(c##i##1, x_, w1);                                \
+    }                                                                  \
   } while (0)
 
-#define Z_MAC8(NAME, NR2)                                                            \
-  static void NAME(const uint8_t *a, int32_t kp, const int8_t *b0, const int8_t *b1, \
-                   __m512i bias0, __m512i bias1, __m512i acc[Z_MR][2]) {             \
-    __m512i c00 = bias0, c10 = bias0, c20 = bias0, c30 = bias0;                      \
-    __m512i c40 = bias0, c50 = bias0, c60 = bias0, c70 = bias0;                      \
-    __m512i c01 = bias1, c11 = bias1, c21 = bias1, c31 = bias1;                      \
-    __m512i c41 = bias1, c51 = bias1, c61 = bias1, c71 = bias1;                      \
-    const int32_t quads = kp / 4;                                                    \
-    for (int32_t kk = 0; kk < quads; ++kk) {                                         \
-      const __m512i w0 = _mm512_loadu_si512(b0 + (size_t)kk * 64);                   \
-      const __m512i w1 = NR2 ? _mm512_loadu_si512(b1 + (size_t)kk * 64) : w0;        \
-      Z_ROW(0, NR2);                                                                 \
-      Z_ROW(1, NR2);                                                                 \
-      Z_ROW(2, NR2);                                                                 \
-      Z_ROW(3, NR2);                                                                 \
-      Z_ROW(4, NR2);                                                                 \
-      Z_ROW(5, NR2);                                                                 \
-      Z_ROW(6, NR2);                                                                 \
-      Z_ROW(7, NR2);                                                                 \
-    }                                                                                \
-    acc[0][0] = c00, acc[1][0] = c10, acc[2][0] = c20, acc[3][0] = c30;              \
-    acc[4][0] = c40, acc[5][0] = c50, acc[6][0] = c60, acc[7][0] = c70;              \
-    acc[0][1] = c01, acc[1][1] = c11, acc[2][1] = c21, acc[3][1] = c31;              \
-    acc[4][1] = c41, acc[5][1] = c51, acc[6][1] = c61, acc[7][1] = c71;              \
+#define Z_MAC8(NAME, NR2)                                                                       \
+  static void NAME(const z_a_t *a, int32_t kp, const z_w_t *b0, const z_w_t *b1, __m512i bias0, \
+                   __m512i bias1, __m512i acc[Z_MR][2]) {                                       \
+    __m512i c00 = bias0, c10 = bias0, c20 = bias0, c30 = bias0;                                 \
+    __m512i c40 = bias0, c50 = bias0, c60 = bias0, c70 = bias0;                                 \
+    __m512i c01 = bias1, c11 = bias1, c21 = bias1, c31 = bias1;                                 \
+    __m512i c41 = bias1, c51 = bias1, c61 = bias1, c71 = bias1;                                 \
+    const int32_t quads = kp / Z_KSTEP;                                                         \
+    for (int32_t kk = 0; kk < quads; ++kk) {                                                    \
+      const __m512i w0 = _mm512_loadu_si512(b0 + (size_t)kk * Z_WSTEP);                         \
+      const __m512i w1 = NR2 ? _mm512_loadu_si512(b1 + (size_t)kk * Z_WSTEP) : w0;              \
+      Z_ROW(0, NR2);                                                                            \
+      Z_ROW(1, NR2);                                                                            \
+      Z_ROW(2, NR2);                                                                            \
+      Z_ROW(3, NR2);                                                                            \
+      Z_ROW(4, NR2);                                                                            \
+      Z_ROW(5, NR2);                                                                            \
+      Z_ROW(6, NR2);                                                                            \
+      Z_ROW(7, NR2);                                                                            \
+    }                                                                                           \
+    acc[0][0] = c00, acc[1][0] = c10, acc[2][0] = c20, acc[3][0] = c30;                         \
+    acc[4][0] = c40, acc[5][0] = c50, acc[6][0] = c60, acc[7][0] = c70;                         \
+    acc[0][1] = c01, acc[1][1] = c11, acc[2][1] = c21, acc[3][1] = c31;                         \
+    acc[4][1] = c41, acc[5][1] = c51, acc[6][1] = c61, acc[7][1] = c71;                         \
   }
 
 Z_MAC8(z_mac8x2, 1)
 Z_MAC8(z_mac8x1, 0)
 
-static inline __attribute__((always_inline)) void z_block(const z_ctx_t *c, const uint8_t *a,
-                                                          int32_t kp, const int8_t *w, int32_t g,
+static inline __attribute__((always_inline)) void z_block(const z_ctx_t *c, const z_a_t *a,
+                                                          int32_t kp, const z_w_t *w, int32_t g,
                                                           int mr, int nr, int left,
                                                           int8_t *const *out) {
   __m512i acc[Z_MR][2];
@@ -160,8 +187,8 @@ static inline __attribute__((always_inline)) void z_block(const z_ctx_t *c, cons
     acc[i][0] = bias0;
     acc[i][1] = bias1;
   }
-  const int8_t *b0 = w + (size_t)g * kp * 16, *b1 = b0 + (size_t)kp * 16;
-  const int32_t quads = mr == Z_MR ? 0 : kp / 4;
+  const z_w_t *b0 = w + (size_t)g * kp * 16, *b1 = b0 + (size_t)kp * 16;
+  const int32_t quads = mr == Z_MR ? 0 : kp / Z_KSTEP;
   if (mr == Z_MR) {
     if (nr > 1) {
       z_mac8x2(a, kp, b0, b1, bias0, bias1, acc);
@@ -170,17 +197,17 @@ static inline __attribute__((always_inline)) void z_block(const z_ctx_t *c, cons
     }
   }
   for (int32_t kk = 0; kk < quads; ++kk) {
-    const __m512i w0 = _mm512_loadu_si512(b0 + (size_t)kk * 64);
-    const __m512i w1 = nr > 1 ? _mm512_loadu_si512(b1 + (size_t)kk * 64) : w0;
+    const __m512i w0 = _mm512_loadu_si512(b0 + (size_t)kk * Z_WSTEP);
+    const __m512i w1 = nr > 1 ? _mm512_loadu_si512(b1 + (size_t)kk * Z_WSTEP) : w0;
 #pragma GCC unroll 8
     for (int i = 0; i < Z_MR; ++i) {
       if (i < mr) {
         int32_t v;
-        memcpy(&v, a + (size_t)i * kp + (size_t)kk * 4, sizeof v);
+        memcpy(&v, a + (size_t)i * kp + (size_t)kk * Z_KSTEP, sizeof v);
         const __m512i x = _mm512_set1_epi32(v);
-        acc[i][0] = _mm512_dpbusd_epi32(acc[i][0], x, w0);
+        acc[i][0] = Z_DOT(acc[i][0], x, w0);
         if (nr > 1) {
-          acc[i][1] = _mm512_dpbusd_epi32(acc[i][1], x, w1);
+          acc[i][1] = Z_DOT(acc[i][1], x, w1);
         }
       }
     }
@@ -275,7 +302,7 @@ static inline __attribute__((always_inline)) void z_block(const z_ctx_t *c, cons
     }                                          \
   } while (0)
 
-static void z_tile(const z_ctx_t *c, const uint8_t *a, int32_t kp, const int8_t *w, int32_t g0,
+static void z_tile(const z_ctx_t *c, const z_a_t *a, int32_t kp, const z_w_t *w, int32_t g0,
                    int32_t g1, int mr, int8_t *const *out) {
   for (int32_t g = g0; g < g1; g += 2) {
     const int nr = g + 1 < g1 ? 2 : 1;
@@ -332,6 +359,32 @@ static void z_tile(const z_ctx_t *c, const uint8_t *a, int32_t kp, const int8_t 
   }
 }
 
+#if NN_Z_INT16
+/* x widened to int16. */
+static void z_offset_row(int16_t *dst, const int8_t *src, int32_t count) {
+  int32_t i = 0;
+  for (; i + 32 <= count; i += 32) {
+    _mm512_storeu_si512(dst + i,
+                        _mm512_cvtepi8_epi16(_mm256_loadu_si256((const __m256i *)(src + i))));
+  }
+  if (i < count) {
+    const __mmask32 m = (__mmask32)(0xFFFFFFFFu >> (32 - (count - i)));
+    _mm512_mask_storeu_epi16(dst + i, m, _mm512_cvtepi8_epi16(_mm256_maskz_loadu_epi8(m, src + i)));
+  }
+}
+
+/* count A elements of value v (the padding: x = zp). */
+static void z_fill(int16_t *dst, int32_t v, size_t count) {
+  for (size_t i = 0; i < count; ++i) {
+    dst[i] = (int16_t)v;
+  }
+}
+#else
+/* count A elements of value v (the padding: x + 128 = zp + 128). */
+static void z_fill(uint8_t *dst, int32_t v, size_t count) {
+  memset(dst, (uint8_t)v, count);
+}
+
 /* x + 128 as unsigned bytes, then zeros up to kp. */
 static void z_offset_row(uint8_t *dst, const int8_t *src, int32_t count) {
   int32_t i = 0;
@@ -345,12 +398,13 @@ static void z_offset_row(uint8_t *dst, const int8_t *src, int32_t count) {
                             _mm512_xor_si512(_mm512_maskz_loadu_epi8(m, src + i), bias));
   }
 }
+#endif
 
-static void z_im2col_row(uint8_t *dst, const nn_conv_params_t *p, const nn_dims_t *id,
+static void z_im2col_row(z_a_t *dst, const nn_conv_params_t *p, const nn_dims_t *id,
                          const int8_t *in_b, const z_header_t *h, int32_t oy, int32_t ox) {
   const int32_t c = h->in_c;
   const int32_t y0 = oy * p->stride_h - p->pad_top, x0 = ox * p->stride_w - p->pad_left;
-  uint8_t *d = dst;
+  z_a_t *d = dst;
   for (int32_t ky = 0; ky < h->kh; ++ky) {
     const int32_t y = y0 + ky * p->dilation_h;
     if (y >= 0 && y < id->h && p->dilation_w == 1 && x0 >= 0 && x0 + h->kw <= id->w) {
@@ -362,7 +416,7 @@ static void z_im2col_row(uint8_t *dst, const nn_conv_params_t *p, const nn_dims_
     for (int32_t kx = 0; kx < h->kw; ++kx, d += c) {
       const int32_t x = x0 + kx * p->dilation_w;
       if (y < 0 || y >= id->h || x < 0 || x >= id->w) {
-        memset(d, (uint8_t)(p->input_zp + 128), (size_t)c);
+        z_fill(d, p->input_zp + Z_OFFSET, (size_t)c);
       } else {
         z_offset_row(d, in_b + ((size_t)y * id->w + x) * c, c);
       }
@@ -370,15 +424,16 @@ static void z_im2col_row(uint8_t *dst, const nn_conv_params_t *p, const nn_dims_
   }
 }
 
-/* Small-depth convolutions (the first layer: 3 channels): each input row once as x + 128 with
- * zp + 128 in the padding columns, so that an A row is kh copies of kw * c <= 16 bytes. */
-#define Z_ROWS_BYTES (16 * 1024)
+/* Small-depth convolutions (the first layer: 3 channels): each input row once as x + Z_OFFSET
+ * with zp + Z_OFFSET in the padding columns, so that an A row is kh copies of kw * c <= 16
+ * elements. */
+#define Z_ROWS_ELEMS (16 * 1024)
 
 typedef struct z_rows {
   int32_t cols;   /* padded columns: (out_w - 1) * stride_w + kw */
-  int32_t pitch;  /* bytes per cached row (with slack for 16-byte copies) */
+  int32_t pitch;  /* elements per cached row (with slack for 16-element copies) */
   int32_t tag[8]; /* input row held by each slot */
-  uint8_t buf[Z_ROWS_BYTES];
+  z_a_t buf[Z_ROWS_ELEMS];
 } z_rows_t;
 
 static int z_rows_fit(const nn_conv_params_t *p, const nn_dims_t *od, const z_header_t *h,
@@ -386,20 +441,18 @@ static int z_rows_fit(const nn_conv_params_t *p, const nn_dims_t *od, const z_he
   *cols = (od->w - 1) * p->stride_w + (h->kw - 1) * p->dilation_w + 1;
   *pitch = (*cols * h->in_c + 16 + 15) & ~15;
   return p->dilation_h == 1 && p->dilation_w == 1 && h->kh <= 8 && h->kw * h->in_c <= 16 &&
-         (int64_t)*pitch * h->kh <= Z_ROWS_BYTES;
+         (int64_t)*pitch * h->kh <= Z_ROWS_ELEMS;
 }
 
-static const uint8_t *z_row(z_rows_t *r, const nn_conv_params_t *p, const nn_dims_t *id,
-                            const int8_t *in_b, const z_header_t *h, int32_t y) {
+static const z_a_t *z_row(z_rows_t *r, const nn_conv_params_t *p, const nn_dims_t *id,
+                          const int8_t *in_b, const z_header_t *h, int32_t y) {
   const int32_t slot = (int32_t)((uint32_t)(y + 8 * h->kh) % (uint32_t)h->kh);
-  uint8_t *d = r->buf + (size_t)slot * r->pitch;
+  z_a_t *d = r->buf + (size_t)slot * r->pitch;
   if (r->tag[slot] != y) {
-    const uint8_t pad = (uint8_t)(p->input_zp + 128);
+    const int32_t pad = p->input_zp + Z_OFFSET;
     const int32_t c = h->in_c;
-    if (y < 0 || y >= id->h) {
-      memset(d, pad, (size_t)r->pitch);
-    } else {
-      memset(d, pad, (size_t)r->pitch);
+    z_fill(d, pad, (size_t)r->pitch);
+    if (y >= 0 && y < id->h) {
       const int32_t x_begin = p->pad_left, x_end = p->pad_left + id->w;
       const int32_t c0 = x_begin, c1 = x_end < r->cols ? x_end : r->cols;
       if (c1 > c0) {
@@ -412,13 +465,18 @@ static const uint8_t *z_row(z_rows_t *r, const nn_conv_params_t *p, const nn_dim
 }
 
 /* One A row from the cached rows of the current output row (rowp[ky], fetched once per row). */
-static inline void z_im2col_rows(uint8_t *dst, const uint8_t *const *rowp, int32_t kh, int32_t run,
+static inline void z_im2col_rows(z_a_t *dst, const z_a_t *const *rowp, int32_t kh, int32_t run,
                                  size_t col) {
   for (int32_t ky = 0; ky < kh; ++ky) {
-    /* 16 bytes at once: the row has slack and the A row is followed by the next one (or the
+    /* 16 elements at once: the row has slack and the A row is followed by the next one (or the
      * end of the tile buffer), both rewritten afterwards. */
+#if NN_Z_INT16
+    _mm256_storeu_si256((__m256i *)(dst + (size_t)ky * run),
+                        _mm256_loadu_si256((const __m256i *)(rowp[ky] + col)));
+#else
     _mm_storeu_si128((__m128i *)(dst + (size_t)ky * run),
                      _mm_loadu_si128((const __m128i *)(rowp[ky] + col)));
+#endif
   }
 }
 
@@ -437,7 +495,7 @@ static scout_status_t z_run(const nn_conv_params_t *params, const nn_per_channel
   }
   const int32_t kp = h.kp;
   const int32_t *pbias = (const int32_t *)(packed + sizeof h);
-  const int8_t *w = packed + sizeof h + (size_t)h.groups * 16 * 4;
+  const z_w_t *w = (const z_w_t *)(const void *)(packed + sizeof h + (size_t)h.groups * 16 * 4);
   z_ctx_t ctx;
   z_ctx_t *c = &ctx;
   z_group_t grp[Z_GMAX];
@@ -453,7 +511,7 @@ static scout_status_t z_run(const nn_conv_params_t *params, const nn_per_channel
   ctx.hi8z = _mm512_set1_epi8((char)params->act.max);
   ctx.lo = _mm512_set1_epi32(params->act.min);
   ctx.hi = _mm512_set1_epi32(params->act.max);
-  uint8_t a[Z_MR * Z_KMAX + 16];
+  z_a_t a[Z_MR * Z_KMAX + 16];
   int8_t *out[Z_MR];
   const size_t in_image = (size_t)id->h * id->w * id->c;
   const int32_t gr0 = range->ch_begin / 16, gr1 = (range->ch_end + 15) / 16;
@@ -481,7 +539,7 @@ static scout_status_t z_run(const nn_conv_params_t *params, const nn_per_channel
         rows.tag[k] = INT32_MIN;
       }
       for (int32_t oy = range->row_begin; oy < range->row_end; ++oy) {
-        const uint8_t *rowp[8];
+        const z_a_t *rowp[8];
         if (use_rows) {
           for (int32_t ky = 0; ky < h.kh; ++ky) {
             rowp[ky] =
@@ -489,7 +547,7 @@ static scout_status_t z_run(const nn_conv_params_t *params, const nn_per_channel
           }
         }
         for (int32_t ox = 0; ox < od->w; ++ox) {
-          uint8_t *row = a + (size_t)mr * kp;
+          z_a_t *row = a + (size_t)mr * kp;
           if (pointwise) {
             z_offset_row(
                 row,
@@ -519,24 +577,24 @@ static scout_status_t z_run(const nn_conv_params_t *params, const nn_per_channel
   return SCOUT_OK;
 }
 
-scout_status_t nn_x86z_conv1x1_s8_range(const nn_conv_params_t *params,
-                                        const nn_per_channel_quant_t *quant,
-                                        const nn_dims_t *input_dims, const int8_t *input,
-                                        const nn_dims_t *filter_dims, const int8_t *filter,
-                                        const int32_t *bias, const nn_dims_t *output_dims,
-                                        int8_t *output, const nn_range_t *range,
-                                        const nn_scratch_t *scratch) {
-  return x86_conv_entry(1, nn_x86z_conv_packed_size, z_run, params, quant, input_dims, input,
+scout_status_t Z_FN(conv1x1_s8_range)(const nn_conv_params_t *params,
+                                      const nn_per_channel_quant_t *quant,
+                                      const nn_dims_t *input_dims, const int8_t *input,
+                                      const nn_dims_t *filter_dims, const int8_t *filter,
+                                      const int32_t *bias, const nn_dims_t *output_dims,
+                                      int8_t *output, const nn_range_t *range,
+                                      const nn_scratch_t *scratch) {
+  return x86_conv_entry(1, Z_FN(conv_packed_size), z_run, params, quant, input_dims, input,
                         filter_dims, filter, bias, output_dims, output, range, scratch);
 }
 
-scout_status_t nn_x86z_conv2d_s8_range(const nn_conv_params_t *params,
-                                       const nn_per_channel_quant_t *quant,
-                                       const nn_dims_t *input_dims, const int8_t *input,
-                                       const nn_dims_t *filter_dims, const int8_t *filter,
-                                       const int32_t *bias, const nn_dims_t *output_dims,
-                                       int8_t *output, const nn_range_t *range,
-                                       const nn_scratch_t *scratch) {
-  return x86_conv_entry(0, nn_x86z_conv_packed_size, z_run, params, quant, input_dims, input,
+scout_status_t Z_FN(conv2d_s8_range)(const nn_conv_params_t *params,
+                                     const nn_per_channel_quant_t *quant,
+                                     const nn_dims_t *input_dims, const int8_t *input,
+                                     const nn_dims_t *filter_dims, const int8_t *filter,
+                                     const int32_t *bias, const nn_dims_t *output_dims,
+                                     int8_t *output, const nn_range_t *range,
+                                     const nn_scratch_t *scratch) {
+  return x86_conv_entry(0, Z_FN(conv_packed_size), z_run, params, quant, input_dims, input,
                         filter_dims, filter, bias, output_dims, output, range, scratch);
 }

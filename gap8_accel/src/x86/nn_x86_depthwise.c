@@ -14,8 +14,16 @@
 #ifndef NN_DW_AVX512
 #define NN_DW_AVX512 0
 #endif
+#ifndef NN_DW_NO_VNNI
+#define NN_DW_NO_VNNI 0
+#endif
 #if NN_DW_AVX512
 #include "nn_x86_requant512.h"
+#if NN_DW_NO_VNNI
+#define DW_DPWSSD(acc, x, w) _mm512_add_epi32(acc, _mm512_madd_epi16(x, w))
+#else
+#define DW_DPWSSD(acc, x, w) _mm512_dpwssd_epi32(acc, x, w)
+#endif
 #endif
 
 #define DW_MAGIC 0x57443858u /* "X8DW" */
@@ -380,9 +388,10 @@ static void dw32_row(const dw_ctx_t *c, const int16_t *const *rows, int32_t nch,
       const __m512i xa = _mm512_loadu_si512(rows[ta / 3] + col + (size_t)(ta % 3) * nch);
       const __m512i xb = tb < 9 ? _mm512_loadu_si512(rows[tb / 3] + col + (size_t)(tb % 3) * nch)
                                 : _mm512_setzero_si512();
-      /* VPDPWSSD: the pair products and the accumulation in one instruction. */
-      acc_lo = _mm512_dpwssd_epi32(acc_lo, _mm512_unpacklo_epi16(xa, xb), wl[p]);
-      acc_hi = _mm512_dpwssd_epi32(acc_hi, _mm512_unpackhi_epi16(xa, xb), wh[p]);
+      /* VPDPWSSD: the pair products and the accumulation in one instruction (without VNNI,
+       * vpmaddwd + vpaddd: the same wrapping sum). */
+      acc_lo = DW_DPWSSD(acc_lo, _mm512_unpacklo_epi16(xa, xb), wl[p]);
+      acc_hi = DW_DPWSSD(acc_hi, _mm512_unpackhi_epi16(xa, xb), wh[p]);
     }
     __m512i vl = z_mbqm(acc_lo, &rl, left);
     __m512i vh = z_mbqm(acc_hi, &rh, left);
@@ -399,7 +408,11 @@ static void dw32_row(const dw_ctx_t *c, const int16_t *const *rows, int32_t nch,
     _mm256_storeu_si256((__m256i *)(out_row + (size_t)ox * nch + ch), b8);
   }
 }
+#if NN_DW_NO_VNNI
+#define DW_RANGE_FN nn_x86y_depthwise_s8_range
+#else
 #define DW_RANGE_FN nn_x86z_depthwise_s8_range
+#endif
 #else
 #define DW_RANGE_FN nn_x86_depthwise_s8_range
 #endif

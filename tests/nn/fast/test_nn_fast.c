@@ -248,17 +248,23 @@ static void test_which_path(void) {
   UT_CHECK(nn_dispatch_select(NN_DISPATCH_REF) == nn_dispatch_ref());
   UT_CHECK(nn_dispatch_select(7) == NULL);
   const nn_dispatch_t *avx2 = nn_dispatch_avx2(), *vnni = nn_dispatch_vnni();
-  const nn_dispatch_t *z = nn_dispatch_avx512();
+  const nn_dispatch_t *z = nn_dispatch_avx512(), *bw = nn_dispatch_avx512bw();
   const char *cap = getenv("SCOUT_NN_ISA");
   if (cap != NULL && cap[0] != '\0') {
     /* An explicit choice: that table, or the reference one where the CPU lacks it. */
     UT_CHECK(strcmp(autot->name, cap) == 0 || autot == nn_dispatch_ref());
   } else {
-    UT_CHECK(autot ==
-             (z != NULL ? z : (vnni != NULL ? vnni : (avx2 != NULL ? avx2 : nn_dispatch_ref()))));
+    const nn_dispatch_t *want = z != NULL      ? z
+                                : vnni != NULL ? vnni
+                                : bw != NULL   ? bw
+                                : avx2 != NULL ? avx2
+                                               : nn_dispatch_ref();
+    UT_CHECK(autot == want);
   }
   UT_CHECK(vnni == NULL || avx2 != NULL);
   UT_CHECK(z == NULL || vnni != NULL);
+  UT_CHECK(z == NULL || bw != NULL); /* BW is part of the avx512 table's requirements */
+  UT_CHECK(bw == NULL || avx2 != NULL);
   /* Which path ran differs between machines, so it goes to the log as a note. */
   ut_print("note: AUTO selects the '");
   ut_print(autot->name);
@@ -745,9 +751,10 @@ int main(void) {
   };
   int rc = ut_run("nn_fast", which, UT_COUNT(which));
   /* Every table this CPU runs; without SIMD the reference table checks itself. */
-  const nn_dispatch_t *tables[3] = {nn_dispatch_avx2(), nn_dispatch_vnni(), nn_dispatch_avx512()};
+  const nn_dispatch_t *tables[4] = {nn_dispatch_avx2(), nn_dispatch_vnni(), nn_dispatch_avx512(),
+                                    nn_dispatch_avx512bw()};
   int ran = 0;
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < 4; ++i) {
     if (tables[i] != NULL) {
       g_fast = tables[i];
       ut_print("kernels: ");
