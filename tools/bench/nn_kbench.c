@@ -2,7 +2,8 @@
  * 1.0), reference path vs the dispatch table's AVX2 path (weights packed once, outside the timed
  * loop), and measures this CPU's sustained int8 multiply-accumulate peak with AVX2 madd, the
  * denominator of "fraction of peak". Prints figures; it is not a test.
- * Usage: scout-nn-kbench [--iters N] [--only NAME] [--kernels auto|avx512|avx512vnni|avx2|ref] */
+ * Usage: scout-nn-kbench [--iters N] [--only NAME] [--kernels
+ * auto|avx512|avx512vnni|avx512bw|avx2|ref] */
 #define _POSIX_C_SOURCE 199309L
 #include <immintrin.h>
 #include <stdio.h>
@@ -178,7 +179,7 @@ static int kbench_parse(int argc, char **argv, kbench_t *x) {
     } else {
       fprintf(stderr,
               "usage: %s [--iters N (1..101)] [--only NAME-PREFIX] [--kernels "
-              "auto|avx512|avx512vnni|avx2|ref]\n",
+              "auto|avx512|avx512vnni|avx512bw|avx2|ref]\n",
               argv[0]);
       return 2;
     }
@@ -224,6 +225,7 @@ static const nn_dispatch_t *kernels_named(const char *k, const nn_dispatch_t *re
   return strcmp(k, "avx2") == 0         ? nn_dispatch_avx2()
          : strcmp(k, "avx512vnni") == 0 ? nn_dispatch_vnni()
          : strcmp(k, "avx512") == 0     ? nn_dispatch_avx512()
+         : strcmp(k, "avx512bw") == 0   ? nn_dispatch_avx512bw()
          : strcmp(k, "ref") == 0        ? ref
          : strcmp(k, "auto") == 0       ? nn_dispatch_select(NN_DISPATCH_AUTO)
                                         : NULL;
@@ -250,6 +252,7 @@ static void kbench_print_peak(kbench_t *x) {
   const double peak_avx2 = nn_peak_madd_gmacs();
   const double peak_vnni = nn_peak_vnni_gmacs();
   const double peak_512 = nn_peak_vnni512_gmacs();
+  const double peak_bw = nn_peak_madd512_gmacs();
   printf("int8 MAC peak, 1 thread: AVX2 vpmaddwd+vpaddd %.1f GMAC/s", peak_avx2);
   if (peak_vnni > 0) {
     printf(", AVX-512 VNNI vpdpbusd 256-bit %.1f GMAC/s", peak_vnni);
@@ -257,10 +260,14 @@ static void kbench_print_peak(kbench_t *x) {
   if (peak_512 > 0) {
     printf(", 512-bit %.1f GMAC/s", peak_512);
   }
+  if (peak_bw > 0) {
+    printf(", AVX-512 BW vpmaddwd+vpaddd 512-bit %.1f GMAC/s", peak_bw);
+  }
   printf("\n");
   /* The denominator is the peak of the instructions the fast path uses. */
   x->peak = strcmp(x->fast->name, "avx512") == 0       ? peak_512
             : strcmp(x->fast->name, "avx512vnni") == 0 ? peak_vnni
+            : strcmp(x->fast->name, "avx512bw") == 0   ? peak_bw
                                                        : peak_avx2;
   printf("fast path: %s (%%peak against %.1f GMAC/s); median of %d calls after one warm-up\n\n",
          x->fast->name, x->peak, x->iters);

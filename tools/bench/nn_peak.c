@@ -42,6 +42,36 @@ __attribute__((target("avx2"), noinline)) static void madd_loop(long n) {
         "xmm10", "xmm11", "xmm12", "xmm13", "xmm14", "xmm15");
 }
 
+/* The same loop with 512-bit vpmaddwd + vpaddd (32 MACs each): AVX-512 BW without VNNI. */
+__attribute__((target("avx2,avx512f,avx512bw"), noinline)) static void madd512_loop(long n) {
+  __asm__ volatile(
+      "vpxord %%zmm6, %%zmm6, %%zmm6\n\tvmovdqa64 %%zmm6, %%zmm7\n\tvmovdqa64 %%zmm6, %%zmm8\n\t"
+      "vmovdqa64 %%zmm6, %%zmm9\n\tvmovdqa64 %%zmm6, %%zmm10\n\tvmovdqa64 %%zmm6, %%zmm11\n\t"
+      "vmovdqa64 %%zmm6, %%zmm12\n\tvmovdqa64 %%zmm6, %%zmm13\n\tvmovdqa64 %%zmm6, %%zmm14\n\t"
+      "vmovdqa64 %%zmm6, %%zmm15\n\t"
+      "vpternlogd $0xff, %%zmm0, %%zmm0, %%zmm0\n\tvpsrlw $9, %%zmm0, %%zmm1\n\tvpsrlw $10, "
+      "%%zmm0, "
+      "%%zmm2\n\t"
+      "vpsrlw $11, %%zmm0, %%zmm3\n\tvpsrlw $12, %%zmm0, %%zmm4\n\t"
+      "1:\n\t"
+      "vpmaddwd %%zmm1, %%zmm4, %%zmm5\n\tvpaddd %%zmm5, %%zmm6, %%zmm6\n\t"
+      "vpmaddwd %%zmm2, %%zmm4, %%zmm5\n\tvpaddd %%zmm5, %%zmm7, %%zmm7\n\t"
+      "vpmaddwd %%zmm3, %%zmm4, %%zmm5\n\tvpaddd %%zmm5, %%zmm8, %%zmm8\n\t"
+      "vpmaddwd %%zmm1, %%zmm3, %%zmm5\n\tvpaddd %%zmm5, %%zmm9, %%zmm9\n\t"
+      "vpmaddwd %%zmm2, %%zmm3, %%zmm5\n\tvpaddd %%zmm5, %%zmm10, %%zmm10\n\t"
+      "vpmaddwd %%zmm1, %%zmm2, %%zmm5\n\tvpaddd %%zmm5, %%zmm11, %%zmm11\n\t"
+      "vpmaddwd %%zmm4, %%zmm1, %%zmm5\n\tvpaddd %%zmm5, %%zmm12, %%zmm12\n\t"
+      "vpmaddwd %%zmm4, %%zmm2, %%zmm5\n\tvpaddd %%zmm5, %%zmm13, %%zmm13\n\t"
+      "vpmaddwd %%zmm4, %%zmm3, %%zmm5\n\tvpaddd %%zmm5, %%zmm14, %%zmm14\n\t"
+      "vpmaddwd %%zmm3, %%zmm1, %%zmm5\n\tvpaddd %%zmm5, %%zmm15, %%zmm15\n\t"
+      "dec %0\n\tjnz 1b\n\t"
+      "vzeroupper\n\t"
+      : "+r"(n)
+      :
+      : "cc", "xmm0", "xmm1", "xmm2", "xmm3", "xmm4", "xmm5", "xmm6", "xmm7", "xmm8", "xmm9",
+        "xmm10", "xmm11", "xmm12", "xmm13", "xmm14", "xmm15");
+}
+
 /* The same loop with 256-bit VPDPBUSD (32 MACs each, accumulating in place). */
 __attribute__((target("avx2,avx512f,avx512vl,avx512vnni"), noinline)) static void dpbusd_loop(
     long n) {
@@ -130,4 +160,12 @@ double nn_peak_vnni512_gmacs(void) {
     return 0.0;
   }
   return best_of(dpbusd512_loop, PEAK_MADDS * 64.0);
+}
+
+double nn_peak_madd512_gmacs(void) {
+  __builtin_cpu_init();
+  if (!__builtin_cpu_supports("avx512f") || !__builtin_cpu_supports("avx512bw")) {
+    return 0.0;
+  }
+  return best_of(madd512_loop, PEAK_MADDS * 32.0);
 }
