@@ -4,7 +4,8 @@
 /// asynchronous DMA between L2 and L1 (1-D or 2-D with a stride on the L2 side).
 ///
 /// Ports (one is linked in):
-/// - gap8_accel/port/host:      8 pthreads, a 64 KB static L1 arena, memcpy DMA;
+/// - gap8_accel/port/host:      up to 8 pthreads started at open, spin-then-wait barriers,
+///                              a 64 KB static L1 arena, memcpy DMA;
 /// - gap8_accel/port/gap8:      pi_cl_team_fork, pi_cl_team_barrier, pi_core_id,
 ///                              pi_cl_l1_malloc, pi_cl_dma_cmd(_2d) / pi_cl_dma_cmd_wait;
 /// - gap8_accel/port/baremetal: one core, a static L1 arena, memcpy DMA (RV32 test images).
