@@ -38,3 +38,7 @@ target_include_directories(nn_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/engine
 if(SCOUT_PLATFORM STREQUAL "host" AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/port/host/CMakeLists.txt)
   add_subdirectory(port/host)
 endif()
+# Bare-metal images for the GVSOC simulator (tools/gap8/gvsoc.sh, docs/gvsoc.md).
+if(SCOUT_PLATFORM STREQUAL "gap8")
+  add_subdirectory(port/gvsoc)
+endif()
