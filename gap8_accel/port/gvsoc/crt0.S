@@ -1,6 +1,8 @@
 /* Start-up of the bare-metal GVSOC images (GAP8 fabric controller): the boot ROM loads the
  * image from the flash and jumps to _start. Stack at the top of the FC TCDM (gvsoc.ld), .bss
- * cleared, traps reported on the console, main's status written as the simulation's exit code. */
+ * cleared, the FC instruction cache on, traps reported on the console, main's status written as
+ * the simulation's exit code. */
+#include "gvsoc_regs.h"
   .section .vectors, "ax"
   .option push
   .option norvc
@@ -32,6 +34,9 @@ _start:
   addi t0, t0, 4
   j 1b
 2:
+  li t0, GVSOC_FC_ICACHE_EN
+  li t1, -1
+  sw t1, 0(t0)
   call main
   call gvsoc_exit
 3:

@@ -24,6 +24,10 @@
 #define GVSOC_CLUSTER_CTRL 0x1A104070u
 #define GVSOC_CLUSTER_CTRL_ON (1u << 3)
 
+/// Fabric controller instruction cache control (FC peripherals 0x1B200000 + 0x1400): all ones
+/// enables it (the SDK's start-up does so).
+#define GVSOC_FC_ICACHE_EN 0x1B201400
+
 /// Cluster control unit (in the cluster's peripheral space).
 #define GVSOC_CLUSTER_FETCH_EN 0x10200008u
 #define GVSOC_CLUSTER_BOOT_ADDR0 0x10200040u
