@@ -5,7 +5,7 @@ if(SCOUT_PLATFORM STREQUAL "gap8")
 endif()
 
 scout_add_firmware_library(explore
-  SOURCES src/explore.c src/explore_supervisor.c src/explore_guard.c src/explore_tof.c
+  SOURCES src/explore.c src/explore_supervisor.c src/explore_guard.c src/explore_edge.c src/explore_tof.c
           src/explore_turn.c src/explore_random.c src/explore_wall.c src/explore_spiral.c
           src/explore_rotate.c src/explore_frontier.c src/explore_config.c
           src/target_map.c src/target_link.c

@@ -34,6 +34,7 @@ static void zero_state(explore_t *ex) {
     explore_tof_reset(&ex->tof[i]);
   }
   explore_guard_reset(&ex->guard);
+  explore_edge_reset(&ex->edge);
   ex->policy_ready = false;
   ex->counters.steps = 0;
   ex->counters.turns = 0;
@@ -218,6 +219,7 @@ static void enter_mode(explore_t *ex, explore_mode_t next, const explore_input_t
       ex->z_sp = explore_clampf(z, 0.0f, ex->cfg.takeoff_height_m);
       ex->policy_ready = false;
       explore_guard_reset(&ex->guard);
+      explore_edge_reset(&ex->edge);
       break;
     }
     case EXPLORE_MODE_HOVER:
@@ -474,8 +476,10 @@ static void mode_explore(explore_step_ctx_t *x) {
   if (!ex->policy_ready) {
     reset_policy(ex, x->sense);
   }
+  explore_edge_update(&ex->edge, x->sense);
   if (!explore_guard_step(&ex->guard, x->cfg, x->sense, x->cmd)) {
     step_policy(ex, x->sense, x->cmd);
+    (void)explore_edge_limit(&ex->edge, x->sense, x->cmd);
   }
 }
 

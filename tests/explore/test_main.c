@@ -7,6 +7,8 @@ static const ut_case_t k_cases[] = {
     UT_CASE(test_turn_crosses_180),
     UT_CASE(test_turn_timeout),
     UT_CASE(test_guard),
+    UT_CASE(test_edge),
+    UT_CASE(test_edge_ramp),
     UT_CASE(test_random_turns),
     UT_CASE(test_random_seeded),
     UT_CASE(test_random_side_push),

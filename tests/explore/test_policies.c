@@ -158,6 +158,154 @@ void test_guard(void) {
   UT_EQ(g.activations, 2);
 }
 
+// Sensor view at the origin, heading yaw_deg, every horizontal range far but the ones given.
+static explore_sense_t edge_view(float yaw_deg, float front_m, float back_m) {
+  explore_sense_t s = {{front_m, back_m, 4.0f, 4.0f}, 0x0F, 0.0f, 0.0f, yaw_deg, 20u};
+  return s;
+}
+
+// Lateral distance between a body-frame point (ahead, lat) and the path of slope vy / vx.
+static float edge_miss(float ahead, float lat, const explore_cmd_t *cmd) {
+  return absf(lat - cmd->vy / cmd->vx * ahead);
+}
+
+// As after a long straight run along body axis `axis`: the ramp then allows nearly tan 13.5 deg.
+static void edge_long_run(explore_edge_t *e, const explore_sense_t *s, int8_t axis) {
+  e->run_axis = axis;
+  e->run_m = 100.0f;
+  e->run_x = s->x;
+  e->run_y = s->y;
+}
+
+void test_edge_ramp(void) {
+  explore_edge_t e;
+  explore_edge_reset(&e);
+  explore_sense_t s = edge_view(0.0f, 4.0f, 4.0f);
+  // From rest no sideways component: the footprint's edge ahead has not been in a cone yet.
+  explore_cmd_t cmd = {0.5f, 0.1f, 0.0f};
+  UT_CHECK(explore_edge_limit(&e, &s, &cmd));
+  UT_NEAR(cmd.vx, 0.5f, 1e-6f);
+  UT_NEAR(cmd.vy, 0.0f, 1e-6f);
+  // After 0.5 m along the axis: tan 13.5 - 0.1 / (0.5 + 0.1 / tan 13.5), about 0.13.
+  for (int i = 0; i < 50; ++i) {
+    s.x += 0.01f;
+    cmd = (explore_cmd_t){0.5f, 0.1f, 0.0f};
+    explore_edge_limit(&e, &s, &cmd);
+  }
+  float lim = 0.24f - EXPLORE_EDGE_CLEAR_M / (0.5f + EXPLORE_EDGE_CLEAR_M / 0.24f);
+  UT_NEAR(e.run_m, 0.5f, 1e-3f);
+  UT_NEAR(cmd.vy, 0.5f * lim, 1e-3f);
+  // Far enough, the policy's own slope (0.2) passes unchanged.
+  s.x += 3.0f;
+  cmd = (explore_cmd_t){0.5f, 0.1f, 0.0f};
+  UT_CHECK(!explore_edge_limit(&e, &s, &cmd));
+  // A stop, or another axis, starts a new run.
+  cmd = (explore_cmd_t){0.0f, 0.0f, 45.0f};
+  UT_CHECK(!explore_edge_limit(&e, &s, &cmd));
+  UT_NEAR(e.run_m, 0.0f, 1e-6f);
+  cmd = (explore_cmd_t){0.1f, -0.5f, 0.0f};
+  UT_CHECK(explore_edge_limit(&e, &s, &cmd));
+  UT_NEAR(cmd.vx, 0.0f, 1e-6f);
+  UT_NEAR(cmd.vy, -0.5f, 1e-6f);
+}
+
+void test_edge(void) {
+  const float half = EXPLORE_EDGE_HALF_FOV_DEG;
+  explore_edge_t e;
+  explore_edge_reset(&e);
+  // A range that grows slowly stores nothing; one that jumps stores the cone's two edges.
+  explore_sense_t s = edge_view(0.0f, 0.47f, 4.0f);
+  explore_edge_update(&e, &s);
+  s.range_m[EXPLORE_TOF_FRONT] = 0.55f;
+  explore_edge_update(&e, &s);
+  UT_EQ(e.stored, 0);
+  s.range_m[EXPLORE_TOF_FRONT] = 0.47f;
+  explore_edge_update(&e, &s);
+  s.range_m[EXPLORE_TOF_FRONT] = 2.8f;
+  explore_edge_update(&e, &s);
+  UT_EQ(e.stored, 2);
+  float ahead = 0.47f * angle_cos_deg(half);
+  float lat = 0.47f * angle_sin_deg(half);
+  UT_NEAR(e.pt[0].x, ahead, 1e-4f);
+  UT_NEAR(e.pt[0].y, lat, 1e-4f);
+  UT_NEAR(e.pt[1].y, -lat, 1e-4f);
+  // The wall follower's push to the left (slope 0.2) would pass the left point 0.02 m off:
+  // bounded to pass it at the clearance, forward speed kept.
+  edge_long_run(&e, &s, 0);
+  explore_cmd_t cmd = {0.5f, 0.1f, 0.0f};
+  UT_CHECK(edge_miss(ahead, lat, &cmd) < EXPLORE_EDGE_CLEAR_M);
+  UT_CHECK(explore_edge_limit(&e, &s, &cmd));
+  UT_NEAR(cmd.vx, 0.5f, 1e-6f);
+  UT_CHECK(cmd.vy >= 0.0f && cmd.vy < 0.1f);
+  UT_NEAR(edge_miss(ahead, lat, &cmd), EXPLORE_EDGE_CLEAR_M, 1e-4f);
+  // Which edge the target left by is unknown: a push to the right gets the mirror bound, and a
+  // straight path, which passes both points 0.11 m off, is left alone.
+  float vy_left = cmd.vy;
+  cmd = (explore_cmd_t){0.5f, -0.1f, 0.0f};
+  UT_CHECK(explore_edge_limit(&e, &s, &cmd));
+  UT_NEAR(cmd.vy, -vy_left, 1e-6f);
+  cmd = (explore_cmd_t){0.5f, 0.0f, 0.0f};
+  UT_CHECK(!explore_edge_limit(&e, &s, &cmd));
+  // Turned round, the points are behind: left alone.
+  s.yaw_deg = 180.0f;
+  cmd = (explore_cmd_t){0.5f, 0.1f, 0.0f};
+  UT_CHECK(!explore_edge_limit(&e, &s, &cmd));
+  // Flying backward to the right (the frontier's holonomic moves) toward a point the back cone
+  // lost: the same bound on the other axis.
+  explore_edge_reset(&e);
+  s = edge_view(0.0f, 4.0f, 0.5f);
+  explore_edge_update(&e, &s);
+  s.range_m[EXPLORE_TOF_BACK] = 3.0f;
+  explore_edge_update(&e, &s);
+  UT_EQ(e.stored, 2);
+  edge_long_run(&e, &s, 1);
+  cmd = (explore_cmd_t){-0.9f, -0.18f, 0.0f};
+  UT_CHECK(explore_edge_limit(&e, &s, &cmd));
+  UT_NEAR(cmd.vx, -0.9f, 1e-6f);
+  UT_CHECK(cmd.vy < 0.0f && cmd.vy > -0.18f);
+  UT_NEAR(edge_miss(-0.5f * angle_cos_deg(half), -0.5f * angle_sin_deg(half), &cmd),
+          EXPLORE_EDGE_CLEAR_M, 1e-4f);
+  // A point that even a straight path would touch: braked along the axis, a sidestep away.
+  explore_edge_reset(&e);
+  s = edge_view(0.0f, 0.12f, 4.0f);
+  explore_edge_update(&e, &s);
+  s.range_m[EXPLORE_TOF_FRONT] = 4.0f;
+  explore_edge_update(&e, &s);
+  edge_long_run(&e, &s, 0);
+  cmd = (explore_cmd_t){0.3f, 0.0f, 0.0f};
+  UT_CHECK(explore_edge_limit(&e, &s, &cmd));
+  float a = 0.12f * angle_cos_deg(half);
+  UT_NEAR(cmd.vx, EXPLORE_EDGE_BRAKE_GAIN * (a - EXPLORE_EDGE_CLEAR_M), 1e-4f);
+  UT_NEAR(absf(cmd.vy), 0.1f, 1e-6f);
+  // Hover and turns are not touched; a point is forgotten after EXPLORE_EDGE_KEEP_MS.
+  cmd = (explore_cmd_t){0.0f, 0.0f, 30.0f};
+  UT_CHECK(!explore_edge_limit(&e, &s, &cmd));
+  for (uint32_t t = 0; t <= EXPLORE_EDGE_KEEP_MS; t += s.dt_ms) {
+    explore_edge_update(&e, &s);
+  }
+  edge_long_run(&e, &s, 0);
+  cmd = (explore_cmd_t){0.3f, 0.0f, 0.0f};
+  UT_CHECK(!explore_edge_limit(&e, &s, &cmd));
+  // So is a point farther than EXPLORE_EDGE_NEAR_M, and a stale sensor stores nothing.
+  explore_edge_reset(&e);
+  s = edge_view(0.0f, 0.47f, 4.0f);
+  explore_edge_update(&e, &s);
+  s.range_m[EXPLORE_TOF_FRONT] = 2.8f;
+  explore_edge_update(&e, &s);
+  s.x = -2.0f;
+  explore_edge_update(&e, &s);
+  edge_long_run(&e, &s, 0);
+  cmd = (explore_cmd_t){0.5f, 0.1f, 0.0f};
+  UT_CHECK(!explore_edge_limit(&e, &s, &cmd));
+  s.fresh = 0x0F & ~EXPLORE_TOF_BIT(EXPLORE_TOF_FRONT);
+  s.range_m[EXPLORE_TOF_FRONT] = 0.3f;
+  explore_edge_update(&e, &s);
+  s.fresh = 0x0F;
+  s.range_m[EXPLORE_TOF_FRONT] = 3.0f;
+  explore_edge_update(&e, &s);
+  UT_EQ(e.stored, 2);
+}
+
 void test_random_turns(void) {
   explore_config_t c = cfg_default();
   c.seed = 7u;

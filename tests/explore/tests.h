@@ -7,6 +7,8 @@ void test_tof_health(void);
 void test_turn_crosses_180(void);
 void test_turn_timeout(void);
 void test_guard(void);
+void test_edge(void);
+void test_edge_ramp(void);
 void test_random_turns(void);
 void test_random_seeded(void);
 void test_random_side_push(void);

@@ -21,6 +21,7 @@
 #include "explore/explore_types.h"
 #include "explore/explore_tof.h"
 #include "explore/explore_guard.h"
+#include "explore/explore_edge.h"
 #include "explore/explore_random.h"
 #include "explore/explore_wall.h"
 #include "explore/explore_spiral.h"
@@ -64,6 +65,7 @@ typedef struct explore {
   float z_sp;           ///< current height setpoint, m
   explore_tof_t tof[EXPLORE_TOF_COUNT];
   explore_guard_t guard;
+  explore_edge_t edge;  ///< corners seen leaving a cone (explore_edge.h)
   union {
     explore_random_t random;
     explore_wall_t wall;

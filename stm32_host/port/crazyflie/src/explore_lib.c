@@ -3,6 +3,7 @@
 // folder). The CMake build links the same sources as libexplore.a / libscout_common.a instead.
 #include "../../../src/explore.c"
 #include "../../../src/explore_config.c"
+#include "../../../src/explore_edge.c"
 #include "../../../src/explore_frontier.c"
 #include "../../../src/explore_guard.c"
 #include "../../../src/explore_random.c"
