@@ -1,0 +1,45 @@
+# Flights that once collided (docs/sim.md, "Soak"): each entry of FLIGHTS is
+# ROOM_SEED:POLICY:SPEED:SEED:DURATION_S:DRONE (entries separated by commas), flown in the room
+# `scout-sim gen-room --seed ROOM_SEED` writes (ROOM_SEED 0: ROOM instead); every one must end
+# without a collision.
+file(REMOVE_RECURSE ${OUT})
+file(MAKE_DIRECTORY ${OUT})
+set(bad "")
+string(REPLACE "," ";" flights "${FLIGHTS}")
+foreach(entry ${flights})
+  string(REPLACE ":" ";" f "${entry}")
+  list(GET f 0 room_seed)
+  list(GET f 1 policy)
+  list(GET f 2 speed)
+  list(GET f 3 seed)
+  list(GET f 4 duration)
+  list(GET f 5 drone)
+  set(room ${ROOM})
+  if(NOT room_seed EQUAL 0)
+    set(room ${OUT}/room_${room_seed}.json)
+    execute_process(COMMAND ${SIM} gen-room --seed ${room_seed} --out ${room} --quiet
+                    RESULT_VARIABLE rc)
+    if(NOT rc EQUAL 0)
+      message(FATAL_ERROR "scout-sim gen-room --seed ${room_seed} failed with status ${rc}")
+    endif()
+  endif()
+  set(dir ${OUT}/${room_seed}_${policy}_${speed}_${seed}_${drone})
+  execute_process(COMMAND ${SIM} run --room ${room} --policy ${policy} --speed ${speed}
+                          --seed ${seed} --duration ${duration} --drone ${drone} --no-pictures
+                          --out ${dir}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE so ERROR_VARIABLE se)
+  message("${so}${se}")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "scout-sim run (${entry}) failed with status ${rc}")
+  endif()
+  file(READ ${dir}/summary.json j)
+  string(JSON col GET "${j}" collisions)
+  if(NOT col EQUAL 0)
+    string(APPEND bad " ${entry} (${col})")
+  endif()
+endforeach()
+if(bad)
+  message(FATAL_ERROR "collisions in:${bad}")
+endif()
+list(LENGTH flights n)
+message("${n} flights, no collision")
