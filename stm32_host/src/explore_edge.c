@@ -183,6 +183,29 @@ static void edge_run(explore_edge_t *e, const explore_sense_t *s, edge_path_t *p
   }
 }
 
+// The bounds of several points can contradict each other (two edge points less than twice the
+// clearance apart across the path): a slope still inside some point's band brakes along the axis
+// instead, straight.
+static void edge_check(const explore_edge_t *e, const explore_sense_t *s, edge_path_t *pa) {
+  if (pa->sidestep) {
+    return;
+  }
+  const float clr = EXPLORE_EDGE_CLEAR_M;
+  for (int i = 0; i < EXPLORE_EDGE_POINTS; ++i) {
+    if (!e->pt[i].used) {
+      continue;
+    }
+    float ahead = 0.0f;
+    float lat = 0.0f;
+    edge_point_frame(pa, s, &e->pt[i], &ahead, &lat);
+    if (ahead > 0.0f && pa->slope > (lat - clr) / ahead && pa->slope < (lat + clr) / ahead) {
+      pa->u = explore_minf(pa->u, explore_maxf(EXPLORE_EDGE_BRAKE_GAIN * (ahead - clr), 0.0f));
+      pa->slope = 0.0f;
+      pa->changed = true;
+    }
+  }
+}
+
 bool explore_edge_limit(explore_edge_t *e, const explore_sense_t *s, explore_cmd_t *cmd) {
   edge_path_t pa;
   bool moving = edge_path_of(cmd, &pa);
@@ -201,6 +224,7 @@ bool explore_edge_limit(explore_edge_t *e, const explore_sense_t *s, explore_cmd
       edge_bound(&pa, ahead, lat);
     }
   }
+  edge_check(e, s, &pa);
   if (!pa.changed) {
     return false;
   }

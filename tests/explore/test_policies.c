@@ -277,6 +277,19 @@ void test_edge(void) {
   float a = 0.12f * angle_cos_deg(half);
   UT_NEAR(cmd.vx, EXPLORE_EDGE_BRAKE_GAIN * (a - EXPLORE_EDGE_CLEAR_M), 1e-4f);
   UT_NEAR(absf(cmd.vy), 0.1f, 1e-6f);
+  // Two edge points less than twice the clearance apart across the path (a target lost at
+  // 0.33 m): no slope passes both, so the drone brakes along the axis, straight.
+  explore_edge_reset(&e);
+  s = edge_view(0.0f, 0.33f, 4.0f);
+  explore_edge_update(&e, &s);
+  s.range_m[EXPLORE_TOF_FRONT] = 1.85f;
+  explore_edge_update(&e, &s);
+  edge_long_run(&e, &s, 0);
+  cmd = (explore_cmd_t){1.0f, 0.08f, 0.0f};
+  UT_CHECK(explore_edge_limit(&e, &s, &cmd));
+  a = 0.33f * angle_cos_deg(half);
+  UT_NEAR(cmd.vx, EXPLORE_EDGE_BRAKE_GAIN * (a - EXPLORE_EDGE_CLEAR_M), 1e-4f);
+  UT_NEAR(cmd.vy, 0.0f, 1e-6f);
   // Hover and turns are not touched; a point is forgotten after EXPLORE_EDGE_KEEP_MS.
   cmd = (explore_cmd_t){0.0f, 0.0f, 30.0f};
   UT_CHECK(!explore_edge_limit(&e, &s, &cmd));
