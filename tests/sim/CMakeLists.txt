@@ -158,12 +158,13 @@ set_tests_properties(sim_soak_short PROPERTIES TIMEOUT 600 LABELS "sim")
 # Flights that collided before the firmware kept corners that leave a sensor cone off its path
 # (explore_edge.h; docs/sim.md, "Soak"): generated rooms of the 250-room soaks (seed 1000) with
 # both drone models, and the corridor with the Crazyflie model, each flown a few seconds past its
-# old collision. Each of them collides with the firmware before explore_edge.
+# old collision. Each of them collides with the firmware before explore_edge, the last two with
+# its first version (before contradicting bounds braked).
 set(edge_flights "1160:wall:0.5:1000:78:first-order,1127:frontier:1.0:1000:175:first-order,\
 1175:frontier:1.0:1000:25:first-order,1185:frontier:0.5:1000:127:first-order,\
 1208:frontier:1.0:1000:40:first-order,1220:frontier:0.5:1000:178:first-order,\
 1044:frontier:0.5:1000:64:crazyflie,1216:spiral:1.0:1000:157:crazyflie,\
-0:wall:0.5:5:95:crazyflie")
+0:wall:0.5:5:95:crazyflie,1063:wall:1.0:1000:159:crazyflie,1174:frontier:1.0:1000:133:crazyflie")
 add_test(NAME sim_edge_flights
          COMMAND ${CMAKE_COMMAND} -DSIM=${sim} -DROOM=${rooms}/corridor.json
                  "-DFLIGHTS=${edge_flights}" -DOUT=${out}/edge_flights
