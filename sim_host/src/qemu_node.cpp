@@ -525,30 +525,10 @@ std::vector<target_map_target_t> QemuNode::targets() const {
 }
 
 Stm32LinkStats QemuNode::link_stats() const {
-  Stm32LinkStats s;
+  Stm32LinkStats s = link_stats_of(link_, map_);
   s.chunks = link_chunks_;
   s.bytes = link_bytes_;
   s.bad_chunks = link_bad_chunks_;
-  const link_decoder_stats_t &d = link_.decoder.stats;
-  s.frames_ok = d.frames_ok;
-  s.bad_checksum = d.bad_checksum;
-  s.bad_length = d.bad_length;
-  s.bad_header = d.bad_header;
-  s.garbage_bytes = d.garbage_bytes;
-  const target_link_counters_t &p = link_.counters;
-  s.decode_errors = p.decode_errors;
-  s.ignored = p.ignored;
-  s.detections = p.detections;
-  s.heartbeats = p.statuses;
-  s.gap8_reboots = p.gap8_reboots;
-  const target_map_counters_t &c = map_.counters;
-  s.boxes = c.boxes;
-  s.boxes_mapped = c.created + c.merged;
-  s.boxes_rejected = c.bad_box + c.low_score + c.no_pose + c.no_range;
-  s.map_full = c.map_full;
-  s.tof_used = c.tof_used;
-  s.clock_valid = map_.clock.valid;
-  s.clock_offset_ms = static_cast<int32_t>(map_.clock.offset_ms);
   s.gap8_stale = gap8_stale_;
   s.gap8_stale_events = gap8_stale_events_;
   return s;

@@ -40,31 +40,36 @@ std::vector<target_map_target_t> Stm32Node::targets() const {
   return out;
 }
 
-Stm32LinkStats Stm32Node::link_stats() const {
+Stm32LinkStats link_stats_of(const target_link_t &link, const target_map_t &map) {
   Stm32LinkStats s;
-  s.chunks = link_chunks_;
-  s.bytes = link_bytes_;
-  s.bad_chunks = link_bad_chunks_;
-  const link_decoder_stats_t &d = link_.decoder.stats;
+  const link_decoder_stats_t &d = link.decoder.stats;
   s.frames_ok = d.frames_ok;
   s.bad_checksum = d.bad_checksum;
   s.bad_length = d.bad_length;
   s.bad_header = d.bad_header;
   s.garbage_bytes = d.garbage_bytes;
-  const target_link_counters_t &p = link_.counters;
+  const target_link_counters_t &p = link.counters;
   s.decode_errors = p.decode_errors;
   s.ignored = p.ignored;
   s.detections = p.detections;
   s.heartbeats = p.statuses;
   s.gap8_reboots = p.gap8_reboots;
-  const target_map_counters_t &m = map_.counters;
+  const target_map_counters_t &m = map.counters;
   s.boxes = m.boxes;
   s.boxes_mapped = m.created + m.merged;
   s.boxes_rejected = m.bad_box + m.low_score + m.no_pose + m.no_range;
   s.map_full = m.map_full;
   s.tof_used = m.tof_used;
-  s.clock_valid = map_.clock.valid;
-  s.clock_offset_ms = static_cast<int32_t>(map_.clock.offset_ms);
+  s.clock_valid = map.clock.valid;
+  s.clock_offset_ms = static_cast<int32_t>(map.clock.offset_ms);
+  return s;
+}
+
+Stm32LinkStats Stm32Node::link_stats() const {
+  Stm32LinkStats s = link_stats_of(link_, map_);
+  s.chunks = link_chunks_;
+  s.bytes = link_bytes_;
+  s.bad_chunks = link_bad_chunks_;
   s.gap8_stale = gap8_stale_;
   s.gap8_stale_events = gap8_stale_events_;
   return s;

@@ -55,6 +55,10 @@ struct Stm32LinkStats {
   uint32_t gap8_stale_events = 0;
 };
 
+/// The decoder, link and target-map counters of a firmware's GAP8 link (the host node's or the
+/// emulated image's last report); the caller adds its LCM-level counts and the stale state.
+Stm32LinkStats link_stats_of(const target_link_t &link, const target_map_t &map);
+
 class Stm32Node : public FirmwareView {
  public:
   /// Subscribes to the link channels on `lcm` (which must outlive the node).
