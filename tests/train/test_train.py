@@ -5,6 +5,8 @@ trains, checkpoints and resumes, refuses another configuration in its folder, an
 imports into the scout format and runs in scout-nn with class names. The ignore rule
 (--min-height, crowd boxes): an ignored box makes no positive and no background anchor and no
 loss, a real box beside it is unaffected, and a run whose every box is ignored has no box loss.
+The "objects" anchor set: same boxes per cell as "odapi" (the graph is unchanged), trained,
+embedded by the export, and the engine's boxes equal TFLite's decoded with the same set.
 
   test_train.py SCOUT_NN REPO_ROOT
 """
@@ -21,6 +23,7 @@ SCOUT_NN, ROOT = sys.argv[1], sys.argv[2]
 PY = sys.executable
 TRAIN = os.path.join(ROOT, "tools", "train", "train.py")
 EXPORT = os.path.join(ROOT, "tools", "train", "export.py")
+EVALUATE = os.path.join(ROOT, "tools", "eval", "evaluate.py")
 H, W = 48, 64
 failures = []
 passes = []
@@ -250,6 +253,52 @@ def test_crowd_and_min_height_run(tmp, good):
     check(r.returncode == 2 and "--min-height must be in" in r.stderr, "--min-height >= frame height refused")
 
 
+def test_anchor_sets():
+    sys.path.insert(0, os.path.join(ROOT, "tools", "nn"))
+    import add_postprocess as ap
+    for h, w in ((240, 320), (H, W)):
+        grids = ap.default_grids(h, w)
+        odapi, objects = ap.anchor_set("odapi", h, w, grids), ap.anchor_set("objects", h, w, grids)
+        check(np.array_equal(odapi, ap.ssd_anchors(h, w, grids)) and odapi.shape == objects.shape,
+              "%dx%d: odapi is ssd_anchors' default set, objects has as many anchors (%d)" %
+              (h, w, len(objects)))
+        n0 = grids[0][0] * grids[0][1] * 3
+        ratio = objects[:n0, 3] * w / (objects[:n0, 2] * h)
+        check(np.all(ratio < 0.8) and not np.allclose(objects[:n0], odapi[:n0]),
+              "%dx%d: objects' finest boxes are tall (w/h %.2f-%.2f)" % (h, w, ratio.min(), ratio.max()))
+    try:
+        ap.anchor_set("ssd", 240, 320, ap.default_grids(240, 320))
+        check(False, "unknown anchor set refused")
+    except ValueError as e:
+        check("unknown anchor set" in str(e), "unknown anchor set refused: %s" % e)
+
+
+def test_objects_anchors(tmp, good):
+    out = os.path.join(tmp, "run_obj")
+    r = run(train_args(good, out, steps=2, extra=["--anchors", "objects"]))
+    check(r.returncode == 0, "train --anchors objects (rc %d) %s" % (r.returncode, r.stderr[-400:]))
+    cfg = json.load(open(os.path.join(out, "config.json")))["config"] if r.returncode == 0 else {}
+    check(cfg.get("anchors") == "objects", "config.json records the anchor set")
+    prefix = os.path.join(tmp, "exported_obj", "m")
+    r = run([EXPORT, "--run", out, "--calibration-data", good, "--samples", "8", "-o", prefix])
+    info = json.load(open(prefix + ".export.json")) if r.returncode == 0 else {}
+    check(r.returncode == 0 and info.get("anchors") == "objects",
+          "export embeds the objects set (rc %d) %s" % (r.returncode, r.stderr[-300:]))
+    for name, want in (("objects", True), ("odapi", False)):
+        rep = os.path.join(tmp, "eval_%s.json" % name)
+        r = run([EVALUATE, "--data", good, "--tflite", prefix + ".tflite", "--model", prefix + ".bin",
+                 "--scout-nn", SCOUT_NN, "--anchors", name, "--score-threshold", "0",
+                 "--max-detections", "10", "--quiet", "--out", rep])
+        g = json.load(open(rep))["agreement"][0] if r.returncode == 0 else {}
+        # Equal scores at the top-10 cut may order differently (a random 2-step model has many):
+        # the boxes of the detections both keep decide.
+        same = g.get("max_box_diff_px", 99) < 0.05 and \
+            g.get("common", 0) >= 0.9 * (g.get("common", 0) + g.get("only_a", 0))
+        check(r.returncode == 0 and g.get("common", 0) > 0 and same == want,
+              "engine vs TFLite decoded with the %s set: %s common, %s / %s apart, box diff %.3g px (%s)" %
+              (name, g.get("common"), g.get("only_a"), g.get("only_b"), g.get("max_box_diff_px", -1), "equal" if want else "differ"))
+
+
 def main():
     tmp = tempfile.mkdtemp(prefix="scout_train_")
     try:
@@ -261,6 +310,8 @@ def main():
         out = test_train_resume(tmp, good)
         test_new_steps_in_warmup(tmp, good)
         test_export(tmp, good, out)
+        test_anchor_sets()
+        test_objects_anchors(tmp, good)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     print("train checks: %d passed, %d failed" % (len(passes), len(failures)))

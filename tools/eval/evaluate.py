@@ -138,16 +138,17 @@ class Post:
 
     def __init__(self, a):
         self.score, self.iou, self.max_det, self.nms = a.score_threshold, a.iou_threshold, a.max_detections, a.nms
+        self.anchor_set = a.anchors
         self.anchors = None
 
     def __call__(self, enc, probs, image_hw):
         if self.anchors is None:
-            self.anchors = ssd_post.anchors_for(image_hw[0], image_hw[1], len(enc))
+            self.anchors = ssd_post.anchors_for(image_hw[0], image_hw[1], len(enc), self.anchor_set)
         boxes = ssd_post.decode_boxes(enc.astype(np.float64), self.anchors)
         return ssd_post.detect(boxes, probs[:, 1:].astype(np.float64), self.score, self.iou, self.max_det, self.nms)
 
     def settings(self):
-        return {"post": "numpy (ssd_post.py)", "nms": self.nms, "score_threshold": self.score,
+        return {"post": "numpy (ssd_post.py)", "anchors": self.anchor_set, "nms": self.nms, "score_threshold": self.score,
                 "iou_threshold": self.iou, "max_detections": self.max_det}
 
 
@@ -378,6 +379,8 @@ def parse_args(argv):
     ap.add_argument("--score-threshold", type=float, default=0.01)
     ap.add_argument("--iou-threshold", type=float, default=0.5)
     ap.add_argument("--max-detections", type=int, default=100)
+    ap.add_argument("--anchors", choices=ssd_post.ANCHOR_SETS, default="odapi",
+                    help="anchor set of the Keras / TFLite back-ends (the training run's --anchors; the engine's model carries its own)")
     ap.add_argument("--nms", choices=ssd_post.NMS_MODES, default="fast",
                     help="NMS of the Keras and TFLite back-ends (the engine's is fast)")
     ap.add_argument("--classes", help="category names of the model's classes, in class order")

@@ -15,19 +15,16 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "nn"))
-from add_postprocess import ssd_anchors  # noqa: E402
+from add_postprocess import ANCHOR_SETS, anchor_set, default_grids  # noqa: E402,F401
 
 COORD_SCALES = (10.0, 10.0, 5.0, 5.0)  # y, x, h, w
 NMS_MODES = ("fast", "per-class")
 
 
-def anchors_for(image_h, image_w, count):
-    """The 6-layer anchors of a HxW input (grids ceil(H/16) x ceil(W/16), then halved)."""
-    grids, h, w = [], -(-image_h // 16), -(-image_w // 16)
-    for _ in range(6):
-        grids.append((h, w))
-        h, w = -(-h // 2), -(-w // 2)
-    a = ssd_anchors(image_h, image_w, grids).astype(np.float64)
+def anchors_for(image_h, image_w, count, name="odapi"):
+    """The 6-layer anchors of the named set for a HxW input (grids ceil(H/16) x ceil(W/16),
+    then halved)."""
+    a = anchor_set(name, image_h, image_w, default_grids(image_h, image_w)).astype(np.float64)
     if len(a) != count:
         raise ValueError("%d anchors for a %dx%d input, but the model has %d boxes" % (len(a), image_h, image_w, count))
     return a

@@ -19,20 +19,25 @@ import numpy as np
 os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "3")
 
 
-def ssd_anchors(image_h, image_w, grids, min_scale=0.2, max_scale=0.95,
-                ratios=(1.0, 2.0, 0.5, 3.0, 1.0 / 3.0), reduce_lowest=True):
-    """TF OD API multiple_grid_anchor_generator.create_ssd_anchors, centre-size (yc, xc, h, w)."""
-    n = len(grids)
+def _odapi_layer_boxes(n, min_scale, max_scale, ratios, reduce_lowest):
+    """(scale, w/h ratio) boxes of each of n layers, as create_ssd_anchors lists them."""
     scales = [min_scale + (max_scale - min_scale) * i / (n - 1) for i in range(n)] + [1.0]
+    layers = []
+    for i in range(n):
+        if i == 0 and reduce_lowest:
+            layers.append([(0.1, 1.0), (scales[0], 2.0), (scales[0], 0.5)])
+        else:
+            layers.append([(scales[i], r) for r in ratios] +
+                          [(math.sqrt(scales[i] * scales[i + 1]), 1.0)])
+    return layers
+
+
+def _grid_anchors(image_h, image_w, grids, layers):
     # Sizes are relative to the shorter side, normalised per axis.
     min_dim = min(image_h, image_w)
     base_h, base_w = min_dim / image_h, min_dim / image_w
     out = []
-    for i, (gh, gw) in enumerate(grids):
-        if i == 0 and reduce_lowest:
-            boxes = [(0.1, 1.0), (scales[0], 2.0), (scales[0], 0.5)]
-        else:
-            boxes = [(scales[i], r) for r in ratios] + [(math.sqrt(scales[i] * scales[i + 1]), 1.0)]
+    for (gh, gw), boxes in zip(grids, layers):
         for y in range(gh):
             for x in range(gw):
                 for s, r in boxes:
@@ -40,6 +45,48 @@ def ssd_anchors(image_h, image_w, grids, min_scale=0.2, max_scale=0.95,
                     w = s * math.sqrt(r) * base_w
                     out.append(((y + 0.5) / gh, (x + 0.5) / gw, h, w))
     return np.asarray(out, dtype=np.float32)
+
+
+def ssd_anchors(image_h, image_w, grids, min_scale=0.2, max_scale=0.95,
+                ratios=(1.0, 2.0, 0.5, 3.0, 1.0 / 3.0), reduce_lowest=True):
+    """TF OD API multiple_grid_anchor_generator.create_ssd_anchors, centre-size (yc, xc, h, w)."""
+    layers = _odapi_layer_boxes(len(grids), min_scale, max_scale, ratios, reduce_lowest)
+    return _grid_anchors(image_h, image_w, grids, layers)
+
+
+# Named anchor sets. "odapi": the OD API defaults above (the paper's SSD-MobileNetV2 config).
+# "objects": the same number of boxes per cell (3 on the stride-16 map, 6 on the others, so the
+# graph is the same) shaped for bottles and tin cans as the AI-deck camera sees them, 5-80 px
+# tall with width / height 0.25-0.6: on the two finest maps tall boxes of 11-60 px (ratio 1/3)
+# and 17-55 px (ratio 0.6), the coarser maps as in "odapi". On the held-out set's boxes 16-24 px
+# tall the best anchor's median IoU goes from 0.19 to 0.30, 24-40 px from 0.29 to 0.42
+# (docs/training.md, "Anchors").
+ANCHOR_SETS = ("odapi", "objects")
+_OBJECT_LOW_LAYERS = [
+    [(0.045, 1.0 / 3.0), (0.065, 1.0 / 3.0), (0.07, 0.6)],
+    [(0.09, 1.0 / 3.0), (0.13, 1.0 / 3.0), (0.19, 1.0 / 3.0), (0.1, 0.6), (0.15, 0.6),
+     (0.25, 1.0)],
+]
+
+
+def anchor_set(name, image_h, image_w, grids):
+    """The anchors of a named set (ANCHOR_SETS) for these feature-map grids."""
+    if name == "odapi":
+        return ssd_anchors(image_h, image_w, grids)
+    if name != "objects":
+        raise ValueError("unknown anchor set %r (known: %s)" % (name, ", ".join(ANCHOR_SETS)))
+    layers = _odapi_layer_boxes(len(grids), 0.2, 0.95, (1.0, 2.0, 0.5, 3.0, 1.0 / 3.0), True)
+    layers[:len(_OBJECT_LOW_LAYERS)] = _OBJECT_LOW_LAYERS[:len(grids)]
+    return _grid_anchors(image_h, image_w, grids, layers)
+
+
+def default_grids(image_h, image_w, layers=6):
+    """Feature maps of build_ssd's graph: ceil(H/16) x ceil(W/16), then halved (ceil)."""
+    grids, h, w = [], -(-image_h // 16), -(-image_w // 16)
+    for _ in range(layers):
+        grids.append((h, w))
+        h, w = -(-h // 2), -(-w // 2)
+    return grids
 
 
 def main():

@@ -25,6 +25,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import scoutmodel as sm  # noqa: E402
+from add_postprocess import ANCHOR_SETS, anchor_set, default_grids  # noqa: E402
 
 try:
     import tflite
@@ -356,6 +357,11 @@ class Importer:
         last = self.producer.get(score)
         ssd["scores_are_logits"] = not (last is not None and self.opname(self.sg.Operators(last)) == "LOGISTIC")
         ssd["num_anchors"] = n
+        if post is None and self.args.anchor_set != "odapi":
+            grids = ssd["grids"] or default_grids(in_shape[1], in_shape[2], self.args.num_layers)
+            ssd.update(anchors=anchor_set(self.args.anchor_set, in_shape[1], in_shape[2],
+                                          grids).astype(np.float64).tolist(),
+                       grids=[], aspects=[1.0])
         if ssd.get("anchors") is None:
             self.check_generated_anchors(ssd, n, in_shape)
         elif len(ssd["anchors"]) != n:
@@ -549,6 +555,9 @@ def main(argv=None):
     g.add_argument("--num-layers", type=int, default=6, help="feature maps (grids from the input size)")
     g.add_argument("--grids", default="", help="feature-map grids, e.g. 15x20,8x10,4x5,2x3,1x2,1x1")
     g.add_argument("--no-reduce-lowest", action="store_true", help="6 boxes on the lowest layer too")
+    g.add_argument("--anchor-set", choices=ANCHOR_SETS, default="odapi",
+                   help="odapi: the generator flags above (nothing embedded); objects: "
+                        "add_postprocess.py's set for bottles and cans, embedded in the model")
     g.add_argument("--box-output", type=int, default=None, help="index of the box output")
     ap.add_argument("--labels", default=None,
                     help="class names in class order, comma-separated, each 1..31 printable ASCII "

@@ -67,9 +67,9 @@ def convert_ptq(model, frames):
     return conv.convert()
 
 
-def import_to_scout(tflite_path, bin_path, names):
+def import_to_scout(tflite_path, bin_path, names, anchors="odapi"):
     cmd = [sys.executable, os.path.join(HERE, "..", "nn", "import_tflite.py"), tflite_path,
-           "-o", bin_path, "--labels", ",".join(names)]
+           "-o", bin_path, "--labels", ",".join(names), "--anchor-set", anchors]
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit("export: import_tflite failed:\n%s%s" % (r.stdout, r.stderr))
@@ -120,7 +120,8 @@ def main(argv=None):
         info.update({"quantization": "post-training full int8", "weights": weights,
                      "calibration": {"data": a.calibration_data, "frames": len(frames),
                                      "seed": a.seed}})
-    info["import"] = import_to_scout(tfl_path, a.output + ".bin", cfg["classes"])
+    info["anchors"] = cfg.get("anchors", "odapi")
+    info["import"] = import_to_scout(tfl_path, a.output + ".bin", cfg["classes"], info["anchors"])
     info["wall_s"] = round(time.time() - t0, 1)
     with open(a.output + ".export.json", "w") as f:
         json.dump(info, f, indent=1)

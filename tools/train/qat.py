@@ -144,7 +144,7 @@ def main(argv=None):
     images = data.load_images()
     model = legacy_model(cfg, npz)
     qmodel = tfmot.quantization.keras.quantize_model(model)
-    anchors = ssd_targets.anchors_for(model, *cfg["input"])
+    anchors = ssd_targets.anchors_for(model, *cfg["input"], cfg.get("anchors", "odapi"))
     wall = fine_tune(tf, qmodel, cfg, a, images, data, anchors)
     with open(a.output, "wb") as f:
         f.write(convert(tf, qmodel, cfg))

@@ -1,7 +1,8 @@
 """SSD training targets and loss, matching the C post-process (gap8_accel/src/kernels/nn_ssd.c).
 
-Anchors: tools/nn/add_postprocess.py `ssd_anchors` (the TF OD API generator the engine follows:
-scales 0.2..0.95, ratios {1, 2, 1/2, 3, 1/3} + interpolated scale, 3 boxes on the lowest layer),
+Anchors: tools/nn/add_postprocess.py `anchor_set` ("odapi": the TF OD API generator the engine
+follows, scales 0.2..0.95, ratios {1, 2, 1/2, 3, 1/3} + interpolated scale, 3 boxes on the lowest
+layer; "objects": the same counts shaped for bottles and cans, embedded in the exported model),
 centre-size (yc, xc, h, w), normalised, in the order of the box predictor's outputs (feature
 map, row, column, anchor).
 
@@ -24,7 +25,7 @@ import numpy as np
 import tensorflow as tf
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "nn"))
-from add_postprocess import ssd_anchors  # noqa: E402
+from add_postprocess import anchor_set  # noqa: E402
 
 SCALES = (10.0, 10.0, 5.0, 5.0)
 MATCH_IOU = 0.5
@@ -43,8 +44,9 @@ def model_grids(model):
     return grids
 
 
-def anchors_for(model, image_h, image_w):
-    return ssd_anchors(image_h, image_w, model_grids(model))
+def anchors_for(model, image_h, image_w, name="odapi"):
+    """The anchors of the named set (add_postprocess.ANCHOR_SETS) for build_ssd's graph."""
+    return anchor_set(name, image_h, image_w, model_grids(model))
 
 
 def _corners(a):

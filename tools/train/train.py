@@ -32,10 +32,11 @@ sys.path.insert(0, os.path.join(HERE, "..", "nn"))
 import numpy as np  # noqa: E402
 
 import coco_data  # noqa: E402
+from add_postprocess import ANCHOR_SETS  # noqa: E402
 
 CONFIG_KEYS = ("alpha", "classes", "batch", "steps", "lr", "warmup", "cls_loss", "seed",
-               "freeze_bn", "weight_decay", "input", "min_height")
-CONFIG_DEFAULTS = {"min_height": 0.0}  # keys older run folders lack
+               "freeze_bn", "weight_decay", "input", "min_height", "anchors")
+CONFIG_DEFAULTS = {"min_height": 0.0, "anchors": "odapi"}  # keys older run folders lack
 
 
 def parse_args(argv):
@@ -59,6 +60,9 @@ def parse_args(argv):
     ap.add_argument("--min-height", type=float, default=0.0, metavar="PX",
                     help="boxes shorter than PX pixels (after augmentation) are ignore regions: "
                          "their anchors get no loss (0 = off; crowd boxes always are)")
+    ap.add_argument("--anchors", choices=ANCHOR_SETS, default="odapi",
+                    help="anchor set (tools/nn/add_postprocess.py): odapi (the OD API defaults) "
+                         "or objects (shaped for bottles and cans; export embeds them)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--init", default="", help="start from these weights (.weights.h5)")
     ap.add_argument("--ckpt-every", type=int, default=100)
@@ -94,7 +98,7 @@ def run_config(a):
     return {"alpha": a.alpha, "classes": a.names, "batch": a.batch, "steps": a.steps,
             "lr": a.lr, "warmup": a.warmup, "cls_loss": a.cls_loss, "seed": a.seed,
             "freeze_bn": a.freeze_bn, "weight_decay": a.weight_decay, "input": list(a.size),
-            "min_height": a.min_height}
+            "min_height": a.min_height, "anchors": a.anchors}
 
 
 def check_resume(a, cfg, free=()):
@@ -385,7 +389,7 @@ def train(a):
     cfg = run_config(a)
     old_cfg = check_resume(a, cfg, free=("steps",))
     model, opt = build(tf, a)  # before decoding: a bad --init fails at once
-    anchors = ssd_targets.anchors_for(model, *a.size)
+    anchors = ssd_targets.anchors_for(model, *a.size, a.anchors)
     step_var = tf.Variable(0, dtype=tf.int64, name="step")
     ckpt = tf.train.Checkpoint(model=model, optimizer=opt, step=step_var)
     mgr = tf.train.CheckpointManager(ckpt, os.path.join(a.out, "ckpt"), max_to_keep=2)
