@@ -53,7 +53,8 @@ def main(argv=None):
 
     args = import_tflite.main.__globals__["argparse"].Namespace(
         max_detections=10, score_threshold=1e-8, iou_threshold=0.5, min_scale=0.2, max_scale=0.95,
-        aspect_ratios="1,2,0.5,3,1/3", num_layers=6, grids="", no_reduce_lowest=False, box_output=None)
+        aspect_ratios="1,2,0.5,3,1/3", num_layers=6, grids="", no_reduce_lowest=False, box_output=None,
+        anchor_set="odapi")
     imp = import_tflite.Importer(a.model, args)
     model = imp.run()
     inverse = {ours: theirs for theirs, ours in imp.ids.items()}
