@@ -83,6 +83,8 @@ set_source_files_properties(src/qemu_node.cpp PROPERTIES
 
 add_executable(scout-sim src/main_sim.cpp)
 target_link_libraries(scout-sim PRIVATE scout_sim)
+# The default detector's fallback location (models/ssd_100.bin of this source tree).
+target_compile_definitions(scout-sim PRIVATE SCOUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET scout_pil_image)
   add_dependencies(scout-sim scout_pil_image)
 endif()

@@ -136,8 +136,8 @@ class DetectorNode : public FlightNode {
   void make_gap8(FlightContext &ctx) {
     if (cfg_.model_path.empty())
       throw std::invalid_argument(
-          "--detector cnn needs --model FILE.bin: no trained model ships yet (tools/nn/"
-          "import_tflite.py converts a .tflite)");
+          "--detector cnn needs --model FILE.bin (tools/nn/import_tflite.py converts a "
+          ".tflite)");
     Gap8NodeConfig g;
     g.model_path = cfg_.model_path;
     g.model_id = cfg_.model_id;

@@ -62,8 +62,11 @@ constexpr const char *kUsage =
     "          four; all5 adds frontier)\n"
     "          --speeds 0.1,0.5,1.0 --runs 5 --jobs 2 --tof-rate 20 --tof-latency 20\n"
     "          --tof-rays 3 --drone-tau 0.15 --drone-accel 3 (no drift) --detector none\n"
-    "          --model-id 0 --threshold 0.3 --detector-threads 2 (no trained model ships\n"
-    "          yet: cnn needs --model)\n"
+    "          --model-id 0 --threshold 0.3 --detector-threads 2; --detector cnn without\n"
+    "          --model flies the shipped width-1.0 model, models/ssd_100.bin, and\n"
+    "          --detector oracle without --oracle its fit, models/oracle_ssd_100.json (from\n"
+    "          the working directory, else from the source tree; $SCOUT_DEFAULT_MODEL and\n"
+    "          $SCOUT_DEFAULT_ORACLE override)\n"
     "exit status: 0 ok, 2 bad arguments or fault file, 3 bad room file, 1 other failure\n";
 
 struct UsageError : std::runtime_error {
@@ -96,6 +99,24 @@ void make_dir(const std::string &dir) {
   }
 }
 
+// A shipped file (the default detector models/ssd_100.bin, models/ssd_100.md, and the oracle's
+// fit to it, models/oracle_ssd_100.json): $ENV_VAR if set, else `rel` in the working directory
+// (the repository root, where the README's commands run), else in the source tree this binary
+// was built from. Empty when none exists.
+std::string shipped_file(const char *env_var, const std::string &rel) {
+  struct stat st;
+  if (const char *env = std::getenv(env_var))
+    return ::stat(env, &st) == 0 ? std::string(env) : std::string();
+  if (::stat(rel.c_str(), &st) == 0)
+    return rel;
+#ifdef SCOUT_SOURCE_DIR
+  const std::string src = std::string(SCOUT_SOURCE_DIR) + "/" + rel;
+  if (::stat(src.c_str(), &st) == 0)
+    return src;
+#endif
+  return "";
+}
+
 // --detector none|oracle|cnn, --model, --model-id, --oracle, --threshold (run and sweep).
 void detector_options(const Args &a, sim::FlightConfig &fc) {
   sim::DetectorConfig &d = fc.detector;
@@ -105,18 +126,24 @@ void detector_options(const Args &a, sim::FlightConfig &fc) {
   d.model_path = a.str("--model", "");
   if (!d.model_path.empty() && d.kind != "cnn")
     throw UsageError("--model needs --detector cnn");
-  if (d.kind == "cnn" && d.model_path.empty() && a.str("--models", "").empty())
-    throw UsageError(
-        "--detector cnn needs --model FILE.bin (no trained model ships yet; "
-        "tools/nn/import_tflite.py converts a .tflite)");
+  if (d.kind == "cnn" && d.model_path.empty() && a.str("--models", "").empty()) {
+    d.model_path = shipped_file("SCOUT_DEFAULT_MODEL", "models/ssd_100.bin");
+    if (d.model_path.empty())
+      throw UsageError(
+          "--detector cnn needs --model FILE.bin: the default model models/ssd_100.bin was not "
+          "found (run from the repository root, or set SCOUT_DEFAULT_MODEL)");
+  }
   d.model_id = static_cast<int>(a.integer("--model-id", 0, 0, 2));
   d.threads = static_cast<int>(a.integer("--detector-threads", 2, 1, 8));
   d.score_threshold = static_cast<float>(a.num("--threshold", 0.3, 0.0, 1.0));
-  const std::string oracle = a.str("--oracle", "");
+  std::string oracle = a.str("--oracle", "");
+  if (!oracle.empty() && d.kind != "oracle")
+    throw UsageError("--oracle needs --detector oracle");
+  if (oracle.empty() && d.kind == "oracle")  // the fit to the default model, where it ships
+    oracle = shipped_file("SCOUT_DEFAULT_ORACLE", "models/oracle_ssd_100.json");
   if (!oracle.empty()) {
-    if (d.kind != "oracle")
-      throw UsageError("--oracle needs --detector oracle");
     d.oracle = sim::oracle_params_load(oracle);
+    d.oracle_path = oracle;
   }
 }
 

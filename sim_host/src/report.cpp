@@ -25,6 +25,8 @@ void summary_detection(nlohmann::ordered_json &j, const FlightConfig &cfg,
   j["detector"] = d.detector;
   if (d.detector == "cnn")
     j["model"] = cfg.detector.model_path;
+  if (d.detector == "oracle")
+    j["oracle"] = cfg.detector.oracle_path.empty() ? "prior" : cfg.detector.oracle_path;
   j["score_threshold"] = cfg.detector.score_threshold;
   j["frames_processed"] = d.frames_processed;
   j["objects_found"] = d.objects_found;

@@ -117,6 +117,15 @@ if(EXISTS ${SCOUT_ROOT}/models/ssd_050.bin)
                    -P ${here}/check_closed_loop.cmake)
   set_tests_properties(sim_closed_loop_cnn_front PROPERTIES TIMEOUT 300 LABELS "sim")
 endif()
+# The default detector (no --model: models/ssd_100.bin, width 1.0, 'objects' anchors embedded)
+# finds the same bottle.
+if(EXISTS ${SCOUT_ROOT}/models/ssd_100.bin)
+  add_test(NAME sim_closed_loop_cnn_default
+           COMMAND ${CMAKE_COMMAND} -DSIM=${sim} -DROOM=${here}/rooms/front_object.json
+                   -DDETECTOR=cnn -DDURATION=10 -DFRAMES_MIN=5 -DOBJECTS_MIN=1
+                   -DOUT=${out}/closed_cnn_default -P ${here}/check_closed_loop.cmake)
+  set_tests_properties(sim_closed_loop_cnn_default PROPERTIES TIMEOUT 300 LABELS "sim")
+endif()
 if(DEFINED ssd050_bin)
   add_test(NAME sim_closed_loop_cnn
            COMMAND ${CMAKE_COMMAND} -DSIM=${sim} -DROOM=${rooms}/paper.json -DDETECTOR=cnn
@@ -210,7 +219,8 @@ sim_expect_fail(arg_drone 2 "--drone: \"quad\" is not first-order or crazyflie"
                 ${sim} run --drone quad --room ${rooms}/paper.json)
 sim_expect_fail(arg_detector 2 "--detector: \"yolo\" is not none, oracle or cnn"
                 ${sim} run --detector yolo --room ${rooms}/paper.json)
-sim_expect_fail(arg_cnn_model 2 "--detector cnn needs --model FILE.bin"
+sim_expect_fail(arg_cnn_model 2 "--detector cnn needs --model FILE.bin: the default model models/ssd_100.bin was not found"
+                ${CMAKE_COMMAND} -E env SCOUT_DEFAULT_MODEL=${out}/no-such-default.bin
                 ${sim} run --detector cnn --room ${rooms}/paper.json)
 sim_expect_fail(arg_frames_none 2 "--frames and --video need --detector oracle or cnn"
                 ${sim} run --frames ${out}/fail_frames --room ${rooms}/paper.json)

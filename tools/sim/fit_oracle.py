@@ -7,7 +7,9 @@ Input: one or more `detector_samples.csv` files written by `scout-sim run --dete
 pixels, horizontal distance, motion blur, visible fraction, and whether a CNN detection over the
 score threshold matched it with IoU >= 0.5). Output: the logistic model
     p = 1 / (1 + exp(-(bias + size_gain ln h + dist_gain d + blur_gain b + visible_gain v)))
-fitted by maximum likelihood (Newton's method, a small ridge term for separable data), written
+fitted by maximum likelihood (Newton's method, a small ridge term for separable data), and the
+false positives per frame (`fp_per_frame`: the flights' `false_positives` / `frames_processed`
+from the summary.json beside each samples file, where there is one), written
 as JSON that `scout-sim run --detector oracle --oracle FILE.json` reads, and a calibration table
 (predicted vs measured detection rate per decile) on stdout.
 
@@ -17,6 +19,7 @@ import argparse
 import csv
 import json
 import math
+import os
 import sys
 
 FEATURES = ["ln_height_px", "distance_m", "blur_px", "visible"]
@@ -43,6 +46,23 @@ def read_samples(paths, min_height):
                 xs.append(x)
                 ys.append(y)
     return xs, ys
+
+
+def false_positive_rate(paths):
+    """(false positives, frames) summed over the summary.json files beside the samples."""
+    fps = frames = 0
+    for path in paths:
+        summary = os.path.join(os.path.dirname(os.path.abspath(path)), "summary.json")
+        if not os.path.exists(summary):
+            continue
+        try:
+            with open(summary) as f:
+                s = json.load(f)
+            fps += int(s["false_positives"])
+            frames += int(s["frames_processed"])
+        except (OSError, ValueError, KeyError, TypeError) as e:
+            sys.exit(f"fit_oracle: {summary}: no false_positives / frames_processed ({e})")
+    return fps, frames
 
 
 def solve(a, b):
@@ -110,10 +130,15 @@ def main():
     w = fit(xs, ys)
     params = dict(zip(NAMES, w))
     params["min_height_px"] = args.min_height
+    fps, frames = false_positive_rate(args.samples)
+    if frames:
+        params["fp_per_frame"] = fps / frames
     params["samples"] = len(xs)
     params["detected"] = pos
     for k, v in zip(NAMES, w):
         print(f"  {k:<13} {v:+.4f}")
+    if frames:
+        print(f"  fp_per_frame  {fps / frames:.4f} ({fps} false positives in {frames} frames)")
     calibration(xs, ys, w)
     with open(args.out, "w") as f:
         json.dump(params, f, indent=2)

@@ -48,6 +48,7 @@ def training_section(run, title="## Training"):
              "| | |", "|---|---|",
              "| graph | tools/nn/build_ssd.py, width %g, input %dx%dx3 (gray in every channel), %d anchors |"
              % (c["alpha"], c["input"][0], c["input"][1], cfg.get("anchors", 0)),
+             "| anchor set | %s (docs/training.md, Anchors) |" % c.get("anchors", "odapi"),
              "| classes | %s |" % ", ".join(c["classes"]),
              "| data | `%s` (%s images) |" % (cfg["data"], runs[-1]["images"] if runs else "?"),
              "| steps | %d x batch %d (%.2f epochs), AdamW peak lr %g, warm-up %d, cosine; weight decay %g |"

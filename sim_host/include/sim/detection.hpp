@@ -65,11 +65,12 @@ class DetectionScorer {
 ///   z = bias + size_gain * ln(visible box height, px) + dist_gain * distance_m
 ///       + blur_gain * blur_px + visible_gain * visible fraction,
 /// the model that tools/sim/fit_oracle.py fits to measured CNN results on rendered frames.
-/// Defaults: a prior, not a fit (no trained model ships yet, so there is no CNN to fit it to):
+/// Defaults: a prior, written before any model was trained (the CLI's --detector oracle loads
+/// the fit to the shipped width-1.0 model instead, models/oracle_ssd_100.json, docs/sim.md):
 /// an SSD on a 320x240 frame, whose smallest anchors are 24 px (scale 0.1 of 240), finds an
 /// unblurred, fully visible bottle 1.8 m away (24 px tall) with probability 0.4 per frame, at
 /// 1.1 m (40 px) with 0.8 and at 3.7 m (12 px) with 0.03; half occluded divides the odds by e.
-/// Refit with tools/sim/fit_oracle.py once trained models exist (docs/detector.md).
+/// tools/sim/fit_oracle.py refits it to a model's closed-loop flights (docs/detector.md).
 struct OracleParams {
   float bias = -11.0f;                      ///< logistic intercept
   float size_gain = 3.0f;                   ///< per ln(px) of the visible box height

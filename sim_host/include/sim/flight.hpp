@@ -28,6 +28,7 @@ struct DetectorConfig {
   int model_id = 0;           ///< cnn: link model id (0 SSD 1.0, 1 0.75, 2 0.5): timing row
   int threads = 2;      ///< cnn: host threads per inference, 1..8 (the same bytes; 2 = both cores)
   OracleParams oracle;  ///< oracle: detection model
+  std::string oracle_path;  ///< oracle: the parameter file it came from ("" = the built-in prior)
   float score_threshold = 0.3f;  ///< an object is found by a detection scored at least this
   CameraRigParams rig;           ///< the AI-deck camera
   std::string frames_dir;        ///< "" or a folder for every processed frame with its boxes
