@@ -101,7 +101,7 @@ foreach(p random wall spiral rotate)
 endforeach()
 
 # Short closed-loop flights through the CLI: the oracle, and the CNN (the 240x320 width-0.5
-# detector imported at build time; random weights, so it exercises the path, not detection).
+# detector, imported at build time from models/ssd_050.tflite).
 add_test(NAME sim_closed_loop_oracle
          COMMAND ${CMAKE_COMMAND} -DSIM=${sim} -DROOM=${rooms}/paper.json -DDETECTOR=oracle
                  -DDURATION=10 -DFRAMES_MIN=8 -DOUT=${out}/closed_oracle
