@@ -9,8 +9,8 @@ tflite, flatbuffers and pycocotools: tools/nn/requirements-runtime.txt).
 - the numpy post-processing turns box encodings made from the ground truth (each box on its
   best free anchor) back into the same boxes: AP of 1 on a rendered set (coordinate order,
   anchors, coder, pixel scaling and the class -> category map are right);
-- on `scout-sim dataset --n 16 --seed 3` with models/ssd_050.tflite (random weights: mAP ~0,
-  so only structure and agreement are checked) TFLite int8 (BUILTIN_REF) and the engine give
+- on `scout-sim dataset --n 16 --seed 3` with models/ssd_050.tflite (16 frames: only structure
+  and agreement are checked, not the mAP) TFLite int8 (BUILTIN_REF) and the engine give
   the same detections (same image, anchor and class, scores within the 5-decimal rounding,
   boxes within 0.05 px) and the same mAP; the JSON report has every documented field; the
   saved detections scored by coco_map.py's command line give the report's figures; XNNPACK
