@@ -279,8 +279,16 @@ struct FrameRenderer::Impl {
   Impl(const Room &r, const CameraRigParams &rig) : room(r), cam(rig), W(rig.width), H(rig.height) {
     build_scene();
     build_lens();
-    build_textures();
     build_sensor();
+  }
+
+  // The surface textures are built on the first shaded frame: the ground truth alone (the
+  // oracle's path) never needs them, and they are the most expensive part of construction.
+  bool textures_built = false;
+  void ensure_textures() {
+    if (!textures_built)
+      build_textures();
+    textures_built = true;
   }
 
   // ---- construction ----
@@ -765,6 +773,10 @@ struct FrameRenderer::Impl {
                -1};
       const Hit *h = &hits[cu * kMaxHitsPerColumn];
       const int n = nhits[cu];
+      if (!shading && !hits_object(h, n)) {  // ground truth only: no object pixel in this column
+        std::fill(c.id, c.id + IH, uint8_t{0});
+        continue;
+      }
       // The nearest wall hides everything behind it that is not taller than it: shade its
       // rows once, the floor and the ceiling only where it does not cover them.
       int w = 0;
@@ -785,6 +797,14 @@ struct FrameRenderer::Impl {
         if (c.id[v] != 0)
           vis[c.id[v] - 1u] += inf[v];
     }
+  }
+
+  // Whether a column's hits include an object (a cylinder of one of the room's objects).
+  bool hits_object(const Hit *h, int n) const {
+    for (int i = 0; i < n; ++i)
+      if (h[i].kind == Kind::kCyl && cyls[h[i].prim].object >= 0)
+        return true;
+    return false;
   }
 
   struct Column {
@@ -1199,6 +1219,7 @@ void FrameRenderer::render(const DronePose &pose, const FrameMotion &motion, uin
   if (!problem.empty())
     throw PoseError(problem);
   Impl &m = *impl_;
+  m.ensure_textures();
   int64_t t0 = now_ns();
   auto lap = [&](double *acc) {
     const int64_t t1 = now_ns();
