@@ -260,6 +260,9 @@ struct FrameRenderer::Impl {
   };
   std::vector<LensTap> lens;      // output pixel -> ideal image (pitch + distortion)
   std::vector<int32_t> nearest;   // output pixel -> ideal index (ids)
+  // Its inverse: the output pixels of ideal index k are inv_pix[inv_start[k] .. inv_start[k+1]).
+  std::vector<int32_t> inv_start, inv_pix;
+  std::vector<int> col_omin, col_omax;  // per ideal column: rows holding object pixels (shade)
   std::vector<uint8_t> in_frame;  // ideal pixel seen by the output frame
   cv::Mat vignette;               // CV_32F output gain
   std::vector<float> gauss;       // 65536 N(0, 1) samples
@@ -292,6 +295,24 @@ struct FrameRenderer::Impl {
   }
 
   // ---- construction ----
+
+  // The inverse of `nearest` (a counting sort of the output pixels by ideal index), so that the
+  // ground truth visits the object pixels only.
+  void build_inverse() {
+    const size_t ni = static_cast<size_t>(IW) * static_cast<size_t>(IH);
+    inv_start.assign(ni + 1, 0);
+    for (const int32_t k : nearest)
+      ++inv_start[static_cast<size_t>(k) + 1];
+    for (size_t i = 0; i < ni; ++i)
+      inv_start[i + 1] += inv_start[i];
+    std::vector<int32_t> next(inv_start.begin(), inv_start.end() - 1);
+    inv_pix.resize(nearest.size());
+    for (size_t p = 0; p < nearest.size(); ++p)
+      inv_pix[static_cast<size_t>(next[static_cast<size_t>(nearest[p])]++)] =
+          static_cast<int32_t>(p);
+    col_omin.assign(static_cast<size_t>(IW), IH);
+    col_omax.assign(static_cast<size_t>(IW), -1);
+  }
 
   void build_scene() {
     const float wh = static_cast<float>(room.wall_height());
@@ -397,6 +418,7 @@ struct FrameRenderer::Impl {
             static_cast<int32_t>(std::lround(iu)) * IH + static_cast<int32_t>(std::lround(iv));
       }
     build_lens_map(mx, my);
+    build_inverse();
     col_a.resize(static_cast<size_t>(IW));
     col_k.resize(static_cast<size_t>(IW));
     row_b.resize(static_cast<size_t>(IH));
@@ -773,6 +795,8 @@ struct FrameRenderer::Impl {
                -1};
       const Hit *h = &hits[cu * kMaxHitsPerColumn];
       const int n = nhits[cu];
+      col_omin[cu] = IH;
+      col_omax[cu] = -1;
       if (!shading && !hits_object(h, n)) {  // ground truth only: no object pixel in this column
         std::fill(c.id, c.id + IH, uint8_t{0});
         continue;
@@ -796,6 +820,8 @@ struct FrameRenderer::Impl {
       for (int v = c.omin; v <= c.omax; ++v)
         if (c.id[v] != 0)
           vis[c.id[v] - 1u] += inf[v];
+      col_omin[cu] = c.omin;
+      col_omax[cu] = c.omax;
     }
   }
 
@@ -1139,18 +1165,24 @@ struct FrameRenderer::Impl {
     if (std::all_of(vis.begin(), vis.end(), [](int c) { return c == 0; }))
       return;  // nothing visible
     std::vector<int> bx0(no, W), by0(no, H), bx1(no, -1), by1(no, -1), area(no, 0);
-    for (int v = 0; v < H; ++v)
-      for (int u = 0; u < W; ++u) {
-        const uint8_t id = ids[static_cast<size_t>(
-            nearest[static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u)])];
+    // Object pixels lie in rows col_omin..col_omax of their ideal column (shade's mark()); each
+    // goes to the output pixels whose nearest ideal pixel it is.
+    for (int iu = 0; iu < IW; ++iu)
+      for (int iv = col_omin[static_cast<size_t>(iu)]; iv <= col_omax[static_cast<size_t>(iu)];
+           ++iv) {
+        const size_t k = static_cast<size_t>(iu) * static_cast<size_t>(IH) + static_cast<size_t>(iv);
+        const uint8_t id = ids[k];
         if (id == 0)
           continue;
         const size_t i = id - 1u;
-        bx0[i] = std::min(bx0[i], u);
-        bx1[i] = std::max(bx1[i], u);
-        by0[i] = std::min(by0[i], v);
-        by1[i] = std::max(by1[i], v);
-        ++area[i];
+        for (int32_t q = inv_start[k]; q < inv_start[k + 1]; ++q) {
+          const int p = inv_pix[static_cast<size_t>(q)], u = p % W, v = p / W;
+          bx0[i] = std::min(bx0[i], u);
+          bx1[i] = std::max(bx1[i], u);
+          by0[i] = std::min(by0[i], v);
+          by1[i] = std::max(by1[i], v);
+          ++area[i];
+        }
       }
     const Eigen::Isometry3f p = cam.pose(pose);
     for (size_t i = 0; i < no; ++i) {
