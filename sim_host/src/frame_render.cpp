@@ -258,15 +258,15 @@ struct FrameRenderer::Impl {
     int32_t index;  // ideal sample (u0, v0) in the column-major ideal image
     float a, b;     // fractions along u and v
   };
-  std::vector<LensTap> lens;      // output pixel -> ideal image (pitch + distortion)
-  std::vector<int32_t> nearest;   // output pixel -> ideal index (ids)
+  std::vector<LensTap> lens;     // output pixel -> ideal image (pitch + distortion)
+  std::vector<int32_t> nearest;  // output pixel -> ideal index (ids)
   // Its inverse: the output pixels of ideal index k are inv_pix[inv_start[k] .. inv_start[k+1]).
   std::vector<int32_t> inv_start, inv_pix;
   std::vector<int> col_omin, col_omax;  // per ideal column: rows holding object pixels (shade)
-  std::vector<uint8_t> in_frame;  // ideal pixel seen by the output frame
-  cv::Mat vignette;               // CV_32F output gain
-  std::vector<float> gauss;       // 65536 N(0, 1) samples
-  std::vector<float> noise;       // per frame: one N(0, 1) sample per output pixel
+  std::vector<uint8_t> in_frame;        // ideal pixel seen by the output frame
+  cv::Mat vignette;                     // CV_32F output gain
+  std::vector<float> gauss;             // 65536 N(0, 1) samples
+  std::vector<float> noise;             // per frame: one N(0, 1) sample per output pixel
 
   // Per-frame buffers.
   std::vector<Hit> hits;
@@ -1170,7 +1170,8 @@ struct FrameRenderer::Impl {
     for (int iu = 0; iu < IW; ++iu)
       for (int iv = col_omin[static_cast<size_t>(iu)]; iv <= col_omax[static_cast<size_t>(iu)];
            ++iv) {
-        const size_t k = static_cast<size_t>(iu) * static_cast<size_t>(IH) + static_cast<size_t>(iv);
+        const size_t k =
+            static_cast<size_t>(iu) * static_cast<size_t>(IH) + static_cast<size_t>(iv);
         const uint8_t id = ids[k];
         if (id == 0)
           continue;
