@@ -99,10 +99,10 @@ void make_dir(const std::string &dir) {
   }
 }
 
-// A shipped file (the default detector models/ssd_100.bin, models/ssd_100.md, and the oracle's
-// fit to it, models/oracle_ssd_100.json): $ENV_VAR if set, else `rel` in the working directory
-// (the repository root, where the README's commands run), else in the source tree this binary
-// was built from. Empty when none exists.
+// A shipped file (the default detector models/ssd_100.bin, card models/ssd_100.md, and the
+// oracle's fit to it, models/oracle_ssd_100.json): $ENV_VAR if set, else `rel` in the working
+// directory (the repository root, where the README's commands run), else in the source tree this
+// binary was built from. Empty when none exists.
 std::string shipped_file(const char *env_var, const std::string &rel) {
   struct stat st;
   if (const char *env = std::getenv(env_var))
